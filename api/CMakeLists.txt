@@ -1,0 +1,10 @@
+# liblandopt_api: JSON <-> core structs (jansson), job parsing and validation, result writers.
+file(GLOB LO_API_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.c)
+if(LO_API_SOURCES)
+  add_library(landopt_api STATIC ${LO_API_SOURCES})
+  target_include_directories(landopt_api PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+  target_link_libraries(landopt_api PUBLIC landopt_core PkgConfig::JANSSON)
+else()
+  add_library(landopt_api INTERFACE)
+  target_link_libraries(landopt_api INTERFACE landopt_core PkgConfig::JANSSON)
+endif()
