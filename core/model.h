@@ -1,0 +1,181 @@
+/*
+ * model.h: the 25-degree-of-freedom sagittal skier of Heinrich et al. (2020), section 2.1, as
+ * implicit dynamics f(x, xdot, u) = 0 with exact sparse Jacobians (van den Bogert et al. 2011).
+ *
+ * State x (82) = [q (25), qdot (25), a (16), lce (16)], control u (16) = muscle excitations in
+ * [0, 1]. Units: SI (m, rad, s, N, N m); lce is the contractile-element length normalised by the
+ * muscle's optimal fibre length Lceopt (dimensionless), so dlce/dt is in Lceopt/s.
+ *
+ * Frame: slope-aligned; x points down the landing slope, y normal to it, the snow surface is
+ * y = 0; gravity is g (sin(slope), -cos(slope)). The skier faces +x.
+ *
+ * Coordinates and signs (gait2d convention, shared/reference/gait2d_parameters.md section 1.2;
+ * names after OpenSim's gait2392): every angle is the rotation of the child segment relative to
+ * its parent, counterclockwise positive with the skier facing +x. So hip_flexion > 0 is flexion,
+ * knee_angle < 0 is flexion, ankle_angle > 0 is dorsiflexion, trunk_tilt > 0 leans the trunk
+ * backwards (towards -x) from the slope normal, ski_*_jointK > 0 bends the ski's tip-side
+ * segment up (ccw). Joint moments are positive when they accelerate the child ccw: hip flexor,
+ * knee extensor and ankle dorsiflexor moments are positive. The paper reports hip extension,
+ * knee extension and ankle plantarflexion moments as positive: its hip and ankle signs are the
+ * opposite of the model's, its knee sign the same (lo_model_paper_moment_sign()).
+ *
+ * Residual rows (82): 0..24 qdot - dq/dt; 25..49 multibody M(q) qddot + c(q, qdot) - Q = 0
+ * (generalised forces, N or N m); 50..65 activation (He et al. 1991); 66..81 contraction
+ * (McLean et al. 2003 as in gait2d), in units of Fmax.
+ *
+ * Ownership: an lo_model owns a copy of its parameters, its sparsity patterns and its work
+ * arrays, so evaluation never allocates; for that reason one lo_model must not be evaluated from
+ * two threads at once (landopt runs solves in processes, not threads).
+ */
+#ifndef LO_MODEL_H
+#define LO_MODEL_H
+
+#include "lo_error.h"
+#include "lo_sparse.h"
+#include "model_params.h"
+
+#define LO_NQ 25       /* generalised coordinates */
+#define LO_NMUS 16     /* muscles, 8 per leg */
+#define LO_NX 82       /* states: q, qdot, a, lce */
+#define LO_NU 16       /* controls: excitations */
+#define LO_NSKISEG 9   /* rigid segments per ski */
+#define LO_NSKIJOINT 8 /* ski joints per ski */
+#define LO_NCONTACT 18 /* snow contact points: one per ski segment, both skis */
+#define LO_NBODY 23    /* trunk, 2 thighs, 2 shanks, 2 feet (with boot and middle ski segment),
+                          16 free ski segments */
+
+/* Offsets into x. */
+#define LO_X_Q 0
+#define LO_X_QD 25
+#define LO_X_A 50
+#define LO_X_LCE 66
+
+/* Offsets into the residual f. */
+#define LO_F_KIN 0
+#define LO_F_MB 25
+#define LO_F_ACT 50
+#define LO_F_CON 66
+
+enum lo_coord {
+    LO_Q_TRUNK_TX = 0, /* hip (trunk origin) position along the slope [m] */
+    LO_Q_TRUNK_TY,     /* hip position normal to the slope [m] */
+    LO_Q_TRUNK_TILT,   /* trunk angle from the slope normal, ccw (backward) positive [rad] */
+    LO_Q_HIP_R,        /* hip_flexion_r [rad] */
+    LO_Q_KNEE_R,       /* knee_angle_r, negative in flexion [rad] */
+    LO_Q_ANKLE_R,      /* ankle_angle_r, positive in dorsiflexion [rad] */
+    LO_Q_HIP_L,
+    LO_Q_KNEE_L,
+    LO_Q_ANKLE_L,
+    LO_Q_SKI_R_J1, /* ski_r_joint1 .. ski_r_joint8: numbered from the tail to the tip [rad] */
+    LO_Q_SKI_L_J1 = LO_Q_SKI_R_J1 + LO_NSKIJOINT,
+};
+
+enum lo_muscle {
+    LO_M_ILIOPSOAS_R = 0,
+    LO_M_GLUTEI_R,
+    LO_M_HAMSTRINGS_R,
+    LO_M_RECTUS_R,
+    LO_M_VASTI_R,
+    LO_M_GASTROC_R,
+    LO_M_SOLEUS_R,
+    LO_M_TIBANT_R,
+    LO_M_ILIOPSOAS_L,
+    LO_M_GLUTEI_L,
+    LO_M_HAMSTRINGS_L,
+    LO_M_RECTUS_L,
+    LO_M_VASTI_L,
+    LO_M_GASTROC_L,
+    LO_M_SOLEUS_L,
+    LO_M_TIBANT_L,
+};
+
+enum lo_side { LO_RIGHT = 0, LO_LEFT = 1 };
+
+typedef struct lo_model lo_model;
+
+/* Builds a model from parameters (copied). Validates them (err names the field); on success *out
+ * is a new model the caller destroys. */
+int lo_model_create(const lo_model_params *p, lo_model **out, lo_error *err);
+/* Frees a model; NULL is a no-op. */
+void lo_model_destroy(lo_model *m);
+/* The model's parameters (borrowed, valid while m lives). */
+const lo_model_params *lo_model_params_of(const lo_model *m);
+
+/* Names: "trunk_tx", "hip_flexion_r", "knee_angle_r", "ski_r_joint3", "vasti_r", ...; state names
+ * "q/<coord>", "qdot/<coord>", "a/<muscle>", "lce/<muscle>". Static strings; NULL out of range. */
+const char *lo_coord_name(int i);
+const char *lo_coord_unit(int i); /* "m" or "rad" */
+const char *lo_muscle_name(int j);
+const char *lo_state_name(int k); /* k in 0..LO_NX-1 */
+/* Index of a coordinate or muscle name, or -1. */
+int lo_coord_index(const char *name);
+int lo_muscle_index(const char *name);
+/* +1 or -1: multiply a model joint moment of coordinate i by this to get the paper's reporting
+ * sign (hip extension, knee extension, ankle plantarflexion positive). 0 for non-joint coords. */
+int lo_model_paper_moment_sign(int i);
+
+enum lo_jac { LO_JAC_X = 0, LO_JAC_XDOT = 1, LO_JAC_U = 2 };
+/* The fixed sparsity pattern of df/dx, df/dxdot or df/du (borrowed; 82 rows). */
+const lo_sparse_pattern *lo_model_pattern(const lo_model *m, enum lo_jac which);
+
+/* Evaluates the 82 residuals f(x, xdot, u) and, where the pointers are not NULL, the values of
+ * the three Jacobians in the order of their patterns. Never allocates. Returns 0, or LO_EDOMAIN
+ * when a value is not finite (a recoverable error: an optimiser should step back). */
+int lo_model_eval(lo_model *m, const double *x, const double *xdot, const double *u, double *f,
+                  double *jx, double *jxdot, double *ju);
+
+/* What a person needs from one state (x, xdot); all in SI and the slope frame. */
+typedef struct lo_model_outputs {
+    double body_points[LO_NBODY][2][2]; /* each body's proximal and distal point [m]; for the
+                                           trunk hip and shoulder, for ski segments tail-side
+                                           and tip-side ends */
+    double contact_point[LO_NCONTACT][2]; /* snow contact points, right ski tail..tip, then left */
+    double contact_force[LO_NCONTACT][2]; /* snow force on each point: [0] tangential (x),
+                                             [1] normal (y) [N] */
+    double snow_force[2][2];   /* total snow force per ski (right, left): x, y [N] */
+    double muscle_force[LO_NMUS];      /* F = Fmax F_SEE [N] */
+    double muscle_length[LO_NMUS];     /* muscle-tendon length Lm [m] */
+    double fibre_length[LO_NMUS];      /* lce Lceopt [m] */
+    double passive_moment[LO_NQ];      /* passive joint moments (limits, boot, ski springs) [N m] */
+    double muscle_moment[LO_NQ];       /* sum of muscle moments per coordinate [N m] */
+    double net_moment[LO_NQ];          /* inverse-dynamics generalised force (muscles + passive
+                                          that the motion needs), model signs [N m] */
+    double energy_kinetic, energy_potential; /* [J]: potential = gravity + elastic springs */
+} lo_model_outputs;
+
+int lo_model_outputs_eval(lo_model *m, const double *x, const double *xdot, lo_model_outputs *out);
+
+/* Inverse dynamics: the generalised forces tau (25) that produce q, qdot, qddot under gravity and
+ * the snow forces of the state (i.e. residual rows 25..49 without the joint moments). */
+int lo_model_inverse_dynamics(lo_model *m, const double *q, const double *qdot,
+                              const double *qddot, double *tau);
+
+/* Force [N] (slope frame) that the parent segment exerts on the child at coordinate i's joint
+ * (e.g. LO_Q_KNEE_R: thigh on shank), from inverse dynamics of the sub-tree below that joint
+ * (its inertia, gravity and snow forces). dF_dx (2 x LO_NX, row-major) and dF_dxdot (2 x LO_NX)
+ * receive the exact derivatives when not NULL. */
+int lo_model_joint_reaction(lo_model *m, int i, const double *x, const double *xdot, double F[2],
+                            double *dF_dx, double *dF_dxdot);
+
+/* Muscle forces F = Fmax F_SEE [N] (16) and, when not NULL, dF/dx (16 x LO_NX, row-major;
+ * nonzero only in the q and lce columns). */
+int lo_model_muscle_forces(lo_model *m, const double *x, double *F, double *dF_dx);
+
+/* The absolute angle [rad] of the shank of one side in the slope frame (the tibia's long axis
+ * points from ankle to knee along the shank's local +y). */
+double lo_model_shank_angle(const double *q, enum lo_side side);
+
+/* Forward simulation: integrates f(x, xdot, u(t)) = 0 from x0 over times t[0..n-1] (any spacing)
+ * with backward Euler and Newton iterations on a sparse direct (KLU) solve. u is n x LO_NU
+ * (row-major: the control held over each step, u[k] used on the step ending at t[k]). x_out is
+ * n x LO_NX, x_out[0] = x0. Returns LO_ENOCONV (with err naming the time) when Newton fails. */
+int lo_model_simulate(lo_model *m, const double *x0, const double *t, int n, const double *u,
+                      double *x_out, lo_error *err);
+
+/* A consistent state for a posture: given q and qdot, fills a (= given activations, or all
+ * a_rest when a is NULL) and lce from static muscle equilibrium (F_SEE = a F_CE + F_PEE at
+ * dlce/dt = 0). x receives the 82 states. */
+int lo_model_equilibrium_state(lo_model *m, const double *q, const double *qdot,
+                               const double *a, double a_rest, double *x);
+
+#endif
