@@ -1,0 +1,28 @@
+/*
+ * cli.h: the subcommands of `landopt`. Each lives in its own cmd_*.c and is listed once in the
+ * table of main.c. A command gets argc/argv from its own name on (argv[0] = "solve") and returns
+ * the process exit status (see the exit codes below; CI pipelines rely on them).
+ */
+#ifndef LO_CLI_H
+#define LO_CLI_H
+
+/* Exit codes of landopt (documented in `landopt --help`). */
+enum lo_cli_exit {
+    LO_EXIT_OK = 0,          /* success (a solve: converged) */
+    LO_EXIT_FAILED = 1,      /* the job ran and failed or did not converge */
+    LO_EXIT_USAGE = 2,       /* wrong command line */
+    LO_EXIT_INVALID = 3,     /* invalid job, model or data file */
+    LO_EXIT_CANCELLED = 4,   /* the job was cancelled */
+    LO_EXIT_UNREACHABLE = 5, /* the daemon could not be reached */
+    LO_EXIT_AUTH = 6,        /* authentication or permission refused */
+    LO_EXIT_INTERNAL = 7,    /* a bug or an I/O failure */
+};
+
+typedef struct lo_cli_command {
+    const char *name;
+    const char *summary;
+    int (*run)(int argc, char **argv);
+} lo_cli_command;
+
+int lo_cmd_model(int argc, char **argv);  /* cmd_model.c: model describe | eval */
+#endif

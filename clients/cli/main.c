@@ -1,0 +1,44 @@
+/*
+ * main.c: `landopt`, the command-line tool. Dispatches to one subcommand per cmd_*.c; the table
+ * below is the only list of them and also drives `landopt --help`.
+ */
+#include "cli.h"
+#include "lo_error.h"
+
+#include <stdio.h>
+#include <string.h>
+
+static const lo_cli_command commands[] = {
+    {"model", "inspect the skier model: `model describe`, `model eval STATE.json`", lo_cmd_model},
+};
+static const int ncommands = (int)(sizeof commands / sizeof commands[0]);
+
+static void usage(FILE *out)
+{
+    fprintf(out, "landopt %s: optimal control of jump landings that minimise ACL force\n\n"
+                 "usage: landopt COMMAND [ARGS]   (landopt COMMAND --help for its options)\n\n",
+            lo_version());
+    for (int i = 0; i < ncommands; i++) fprintf(out, "  %-8s %s\n", commands[i].name, commands[i].summary);
+    fprintf(out, "\nexit codes: 0 success, 1 failed or not converged, 2 usage, 3 invalid input,\n"
+                 "            4 cancelled, 5 daemon unreachable, 6 auth refused, 7 internal error\n");
+}
+
+int main(int argc, char **argv)
+{
+    if (argc < 2) {
+        usage(stderr);
+        return LO_EXIT_USAGE;
+    }
+    if (!strcmp(argv[1], "--help") || !strcmp(argv[1], "-h") || !strcmp(argv[1], "help")) {
+        usage(stdout);
+        return LO_EXIT_OK;
+    }
+    if (!strcmp(argv[1], "--version")) {
+        printf("landopt %s\n", lo_version());
+        return LO_EXIT_OK;
+    }
+    for (int i = 0; i < ncommands; i++)
+        if (!strcmp(argv[1], commands[i].name)) return commands[i].run(argc - 1, argv + 1);
+    fprintf(stderr, "landopt: unknown command '%s' (landopt --help lists them)\n", argv[1]);
+    return LO_EXIT_USAGE;
+}
