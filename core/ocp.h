@@ -1,0 +1,197 @@
+/*
+ * ocp.h: optimal control of an implicit DAE by direct collocation (Heinrich et al. 2020,
+ * section 2.3; DESIGN.md section 5), the problem half. The solver half is ipopt_adapter.h.
+ *
+ * The dynamics are any implicit DAE f(x, xdot, u) = 0 (nf residuals, nx states, nu controls)
+ * given by an lo_dae: an evaluation callback with the exact sparse Jacobians df/dx, df/dxdot,
+ * df/du in fixed lo_sparse_pattern form. The skier (core/model.h) is one such DAE
+ * (lo_ocp_dae_from_model), the test problems of testproblems.h are others.
+ *
+ * Transcription. Nodes t_0 < t_1 < ... < t_{N-1}; interval i = [t_{i-1}, t_i], h_i = t_i - t_{i-1},
+ * i = 1..N-1. NLP variables z = [x_0, u_0, x_1, u_1, ...], nv = nx + nu per node, so the "variable
+ * index" v of a node means a state for v < nx and control v - nx otherwise. Every interval has one
+ * collocation point where the dynamics are imposed and every integrand is evaluated:
+ *   backward Euler (default): x_c = x_i,              u_c = u_i,              t_c = t_i
+ *   midpoint:                 x_c = (x_{i-1}+x_i)/2,  u_c = (u_{i-1}+u_i)/2,  t_c = (t_{i-1}+t_i)/2
+ * and in both xdot_c = (x_i - x_{i-1})/h_i. Constraints: f(x_c, xdot_c, u_c) = 0 for i = 1..N-1,
+ * row (i-1) nf + r for residual r. With backward Euler u_0 enters neither constraints nor
+ * objective (it is reported but meaningless); the caller may fix it.
+ *
+ * Quadrature, consistent with the scheme: integral g dt ~ sum_i h_i g(point c of interval i)
+ * (rectangle rule on nodes 1..N-1 for backward Euler, midpoint rule for midpoint); a term with a
+ * time window [ta, tb] weights interval i by the length of its overlap with the window instead of
+ * h_i, so the discrete integral varies continuously with the window. Tracking data given per node
+ * is taken at node i (backward Euler) or averaged over nodes i-1, i (midpoint).
+ *
+ * Objective terms (each with a weight w >= 0, reported separately, exact gradients):
+ *   tracking  w/(ns T) sum_s integral ((z_{v_s} - d_s(t))/sigma_s)^2 dt      paper eq. 4
+ *   effort    w/(ne T) sum_j integral z_{v_j}^2 dt                          paper eq. 5
+ *   node cost w integral_{ta}^{tb} g(t, x, xdot, u) dt, g from a callback    paper eq. 10 (J_acl)
+ *   regularisation, kind LO_REG_DU:   w/(nr (N-1)) sum_i sum_j (u_{i,j} - u_{i-1,j})^2
+ *                   kind LO_REG_XDOT: w/(nr T) sum_j integral xdot_{v_j}^2 dt
+ * with T = t_{N-1} - t_0. The total objective is the sum of the weighted terms.
+ *
+ * Ownership: lo_ocp_create copies the grid, the data and the index lists; the lo_dae's callback
+ * context, patterns and names are borrowed and must outlive the lo_ocp. All work arrays are
+ * allocated at create, so evaluation never allocates. One lo_ocp is not for two threads.
+ */
+#ifndef LO_OCP_H
+#define LO_OCP_H
+
+#include <stddef.h>
+
+#include "lo_error.h"
+#include "lo_sparse.h"
+
+/* Hard limits (every size from outside is checked against them). */
+#define LO_OCP_MAX_NODES     4000 /* grid nodes */
+#define LO_OCP_MAX_DIM       1000 /* nx, nu, nf */
+#define LO_OCP_MAX_TERMS     8    /* objective terms */
+#define LO_OCP_TERM_NAME_MAX 32   /* bytes incl. NUL */
+#define LO_OCP_NAME_MAX      96   /* bytes of a state/control/row name incl. NUL */
+
+/* Evaluates f(x, xdot, u) (nf values) and, where the pointers are not NULL, the values of the
+ * three Jacobians in the order of the dae's patterns. Must not allocate. Returns 0, LO_EDOMAIN
+ * for a recoverable failure (non-finite value, out of domain: the optimiser steps back), or
+ * another negative code for a fatal one. */
+typedef int (*lo_dae_eval_fn)(void *ctx, const double *x, const double *xdot, const double *u,
+                              double *f, double *jx, double *jxdot, double *ju);
+/* Writes the name of residual row r (0..nf-1) or of variable v (0..nx+nu-1: states, then
+ * controls) into buf (size len, always NUL-terminated), e.g. "multibody/knee_angle_r",
+ * "u/vasti_r". */
+typedef void (*lo_dae_name_fn)(void *ctx, int index, char *buf, size_t len);
+
+typedef struct lo_dae {
+    int nx, nu, nf;                 /* states, controls, residuals */
+    lo_dae_eval_fn eval;            /* required */
+    void *ctx;                      /* passed to eval and the name functions (borrowed) */
+    const lo_sparse_pattern *jx;    /* df/dx: nf x nx (borrowed) */
+    const lo_sparse_pattern *jxdot; /* df/dxdot: nf x nx (borrowed) */
+    const lo_sparse_pattern *ju;    /* df/du: nf x nu (borrowed) */
+    lo_dae_name_fn row_name;        /* may be NULL: "row <r>" */
+    lo_dae_name_fn var_name;        /* may be NULL: "x[<k>]", "u[<j>]" */
+} lo_dae;
+
+struct lo_model;
+/* Fills dae with the skier model (core/model.h) as a DAE: nx = LO_NX, nu = LO_NU, nf = LO_NX,
+ * ctx = m (borrowed), row names "kinematics/<coord>", "multibody/<coord>",
+ * "activation/<muscle>", "contraction/<muscle>", variable names lo_state_name() and
+ * "u/<muscle>". Defined in ocp_model.c. */
+int lo_ocp_dae_from_model(struct lo_model *m, lo_dae *dae, lo_error *err);
+
+enum lo_ocp_scheme { LO_SCHEME_BACKWARD_EULER = 0, LO_SCHEME_MIDPOINT = 1 };
+
+/* Time grids. t receives n node times [s]. Uniform: t_k = t0 + k (t1 - t0)/(n - 1). Refined:
+ * the node density is `factor` times higher inside [ta, tb] (e.g. around touchdown) than
+ * outside, with nodes placed by inverting the cumulative density (piecewise linear), so t_0 = t0,
+ * t_{n-1} = t1, steps change only at the window edges; factor 1 gives the uniform grid. Both
+ * return LO_EINVAL for n < 2, n > LO_OCP_MAX_NODES, t1 <= t0, factor < 1 or > 100. */
+int lo_ocp_grid_uniform(double t0, double t1, int n, double *t, lo_error *err);
+int lo_ocp_grid_refined(double t0, double t1, int n, double ta, double tb, double factor, double *t,
+                        lo_error *err);
+
+typedef struct lo_ocp lo_ocp;
+
+/* Builds a problem over dae on node times t[0..n-1] (strictly increasing; copied). All bounds
+ * start at -inf..+inf and no terms are present. *out is new (lo_ocp_destroy). */
+int lo_ocp_create(const lo_dae *dae, int n, const double *t, enum lo_ocp_scheme scheme,
+                  lo_ocp **out, lo_error *err);
+void lo_ocp_destroy(lo_ocp *ocp); /* NULL is a no-op */
+
+int lo_ocp_nodes(const lo_ocp *ocp);
+const double *lo_ocp_times(const lo_ocp *ocp); /* [n] borrowed */
+const lo_dae *lo_ocp_dae(const lo_ocp *ocp);   /* borrowed copy of the dae struct */
+enum lo_ocp_scheme lo_ocp_scheme_of(const lo_ocp *ocp);
+int lo_ocp_nvar(const lo_ocp *ocp); /* n (nx + nu) */
+int lo_ocp_ncon(const lo_ocp *ocp); /* (n - 1) nf */
+
+/* Bounds of variable v (0..nx+nu-1: states then controls) at one node, or at every node when
+ * node = -1. lo may be -INFINITY, hi +INFINITY; lo <= hi required. lo_ocp_fix sets lo = hi =
+ * value (IPOPT then treats the variable as a parameter), e.g. the paper's eq. 3c: q0, q1 at node
+ * 0 equal the data. */
+int lo_ocp_set_bounds(lo_ocp *ocp, int node, int v, double lo, double hi, lo_error *err);
+int lo_ocp_fix(lo_ocp *ocp, int node, int v, double value, lo_error *err);
+/* The bounds of all NLP variables, [nvar] each (borrowed). */
+const double *lo_ocp_lower(const lo_ocp *ocp);
+const double *lo_ocp_upper(const lo_ocp *ocp);
+
+/* --- Objective terms. Each add returns the term's index (>= 0) or a negative error code. name
+ * (copied, < LO_OCP_TERM_NAME_MAX bytes) labels the term in results ("tracking", "effort",
+ * "acl", "regularization"). weight >= 0 and finite. --- */
+
+/* Tracking (eq. 4). vars[ns]: variable indices tracked; data[ns * n]: signal s at node k is
+ * data[s * n + k] (in the variable's units); sigma[ns] > 0 in the same units. */
+int lo_ocp_add_tracking(lo_ocp *ocp, const char *name, double weight, int ns, const int *vars,
+                        const double *data, const double *sigma, lo_error *err);
+/* Effort (eq. 5): vars[ne] (activations for the skier, or controls). */
+int lo_ocp_add_effort(lo_ocp *ocp, const char *name, double weight, int ne, const int *vars,
+                      lo_error *err);
+
+/* Integrand g(t, x, xdot, u) of a node-cost term at one collocation point. Writes *g and, when
+ * the pointers are not NULL, the dense gradients dg_dx[nx], dg_dxdot[nx], dg_du[nu] (zeroed by
+ * the caller before the call, so only nonzeros need writing). Must not allocate. Returns 0,
+ * LO_EDOMAIN (recoverable) or another negative code. */
+typedef int (*lo_node_cost_fn)(void *ctx, double t, const double *x, const double *xdot,
+                               const double *u, double *g, double *dg_dx, double *dg_dxdot,
+                               double *dg_du);
+/* Node cost: weight * integral over [ta, tb] (clipped to the grid) of g. ctx is borrowed. For
+ * J_acl (eq. 10): g = 1/2 ((F_ACL,R/c)^2 + (F_ACL,L/c)^2), [ta, tb] = [tc, tc + 0.05]. */
+int lo_ocp_add_node_cost(lo_ocp *ocp, const char *name, double weight, double ta, double tb,
+                         lo_node_cost_fn g, void *ctx, lo_error *err);
+
+enum lo_reg_kind {
+    LO_REG_DU = 0,  /* squared differences of controls between neighbouring nodes */
+    LO_REG_XDOT = 1 /* integral of squared state derivatives */
+};
+/* Regularisation (see the formulas above). vars: control indices 0..nu-1 for LO_REG_DU, state
+ * indices 0..nx-1 for LO_REG_XDOT; vars = NULL (nr ignored) means all controls / all states. */
+int lo_ocp_add_regularization(lo_ocp *ocp, const char *name, double weight, enum lo_reg_kind kind,
+                              int nr, const int *vars, lo_error *err);
+
+int lo_ocp_nterms(const lo_ocp *ocp);
+const char *lo_ocp_term_name(const lo_ocp *ocp, int k); /* borrowed; NULL out of range */
+/* Changes a term's weight (e.g. a sweep over the ACL weight without rebuilding). */
+int lo_ocp_set_weight(lo_ocp *ocp, int k, double weight, lo_error *err);
+
+/* --- Evaluation of the NLP at z[nvar] (what the IPOPT adapter calls; public for tests and for
+ * evaluating a given trajectory). None allocates. Each returns 0, LO_EDOMAIN (recoverable) or
+ * another negative code from a callback. --- */
+
+/* Total objective; terms[nterms] (may be NULL) receives each weighted term. */
+int lo_ocp_eval_objective(lo_ocp *ocp, const double *z, double *obj, double *terms);
+/* Objective gradient grad[nvar]. */
+int lo_ocp_eval_gradient(lo_ocp *ocp, const double *z, double *grad);
+/* Constraint values g[ncon]. */
+int lo_ocp_eval_constraints(lo_ocp *ocp, const double *z, double *g);
+/* Constraint Jacobian: fixed pattern of nnz entries, rows[nnz], cols[nnz] (0-based, each
+ * (row, col) once); values[nnz] in the same order. */
+int lo_ocp_jac_nnz(const lo_ocp *ocp);
+void lo_ocp_jac_structure(const lo_ocp *ocp, int *rows, int *cols);
+int lo_ocp_eval_jacobian(lo_ocp *ocp, const double *z, double *values);
+
+/* Packing: z from per-node x[n * nx] and u[n * nu] (node-major rows), and back. */
+void lo_ocp_pack(const lo_ocp *ocp, const double *x, const double *u, double *z);
+void lo_ocp_unpack(const lo_ocp *ocp, const double *z, double *x, double *u);
+/* Per-node state derivatives xdot[n * nx] of z: (x_i - x_{i-1})/h_i for i >= 1, and node 0
+ * gets the value of node 1. */
+void lo_ocp_xdot(const lo_ocp *ocp, const double *z, double *xdot);
+
+/* Names (into buf, always NUL-terminated): the DAE equation of NLP constraint row r (0..ncon-1),
+ * and the name of variable v (0..nx+nu-1). */
+void lo_ocp_row_name(const lo_ocp *ocp, int r, char *buf, size_t len);
+void lo_ocp_var_name(const lo_ocp *ocp, int v, char *buf, size_t len);
+/* The node a constraint row belongs to (the interval's right end i, 1..n-1) and the variable
+ * (0..nx+nu-1) and node of an NLP variable index. */
+int lo_ocp_row_node(const lo_ocp *ocp, int row);
+void lo_ocp_var_of(const lo_ocp *ocp, int zi, int *node, int *v);
+
+/* Counters and time inside evaluations since create (or the last reset): for statistics. */
+typedef struct lo_ocp_eval_stats {
+    long n_obj, n_grad, n_con, n_jac; /* evaluations */
+    long n_domain_errors;             /* evaluations that returned LO_EDOMAIN */
+    double seconds;                   /* wall time inside the lo_ocp_eval_* functions [s] */
+} lo_ocp_eval_stats;
+void lo_ocp_eval_stats_get(const lo_ocp *ocp, lo_ocp_eval_stats *s);
+void lo_ocp_eval_stats_reset(lo_ocp *ocp);
+
+#endif
