@@ -25,4 +25,11 @@ typedef struct lo_cli_command {
 } lo_cli_command;
 
 int lo_cmd_model(int argc, char **argv);  /* cmd_model.c: model describe | eval */
+/* cmd_remote.c: the daemon client (--url/$LANDOPT_URL, --token/$LANDOPT_TOKEN) */
+int lo_cmd_submit(int argc, char **argv);  /* POST /processes/{id}/execution */
+int lo_cmd_status(int argc, char **argv);  /* GET /jobs/{id} */
+int lo_cmd_wait(int argc, char **argv);    /* GET /jobs/{id}/events, polling as a fallback */
+int lo_cmd_results(int argc, char **argv); /* GET /jobs/{id}/results[?format=] */
+int lo_cmd_cancel(int argc, char **argv);  /* DELETE /jobs/{id} */
+int lo_cmd_list(int argc, char **argv);    /* GET /jobs */
 #endif

@@ -10,6 +10,12 @@
 
 static const lo_cli_command commands[] = {
     {"model", "inspect the skier model: `model describe`, `model eval STATE.json`", lo_cmd_model},
+    {"submit", "send a job to the daemon: `submit JOB.json`, `submit --reference`", lo_cmd_submit},
+    {"status", "show a job's state and progress: `status JOB`", lo_cmd_status},
+    {"wait", "follow a job until it finishes (progress bar): `wait JOB`", lo_cmd_wait},
+    {"results", "download a result: `results JOB [--format csv|sto] [-o FILE]`", lo_cmd_results},
+    {"cancel", "dismiss a queued or running job: `cancel JOB`", lo_cmd_cancel},
+    {"list", "list the daemon's jobs: `list [--status S]`", lo_cmd_list},
 };
 static const int ncommands = (int)(sizeof commands / sizeof commands[0]);
 
