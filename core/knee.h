@@ -1,0 +1,122 @@
+/*
+ * knee.h: knee loading and ACL force, Heinrich et al. 2020 section 2.3, eqs. 6-8 (the
+ * "data-driven knee model" of Kernozek & Ragan 2008, Laughlin et al. 2011, Weinhandl et al. 2014).
+ *
+ * Per knee and instant, in newtons (body weights are the caller's division):
+ *   F_J    force of the thigh on the shank [N, slope frame], from inverse dynamics of the sub-tree
+ *          below the knee (shank, foot with boot, ski): lo_model_joint_reaction (model.h);
+ *   xhat, yhat  the tibia's axes: yhat along the shank from ankle to knee, xhat anterior
+ *          (the shank's local +x, +y at absolute angle alpha = lo_model_shank_angle:
+ *          xhat = (cos alpha, sin alpha), yhat = (-sin alpha, cos alpha));
+ *   Fax := -F_J . yhat   axial load, compression of the tibia positive;
+ *   Fap := -F_J . xhat   anterior shear load, positive when the load from below the knee pushes
+ *          the tibia anteriorly relative to the femur (the direction that strains the ACL).
+ *          (Fap, Fax) are the components of -F_J, the force of the shank on the thigh, in the
+ *          tibia frame: an external anterior push on the lower leg makes Fap > 0.
+ *   Fq = rectus femoris + vasti, Fh = hamstrings, Fg = gastrocnemius of that side [N];
+ *   phi_q(theta), phi_h(theta), phi_g, phi_tf [deg] lines of action relative to the tibial axis
+ *          (knee_params.h): quadriceps (patellar tendon) inclined anteriorly, hamstrings
+ *          posteriorly, gastrocnemius parallel, tibial plateau sloping down posteriorly.
+ *
+ * Free body of the leg below the knee, cut through the joint. The forces crossing the cut act on
+ * the tibia (xhat, yhat components):
+ *   contact of the femur   Ftf (sin phi_tf, -cos phi_tf)  (normal to the sloped plateau)
+ *   quadriceps             Fq  (sin phi_q,  cos phi_q)
+ *   hamstrings             Fh  (-sin phi_h, cos phi_h)
+ *   gastrocnemius          Fg  (sin phi_g,  cos phi_g)
+ *   ligaments              (-Flig, 0): Flig is the anterior drawer load the ligaments carry,
+ *                          they pull the tibia posteriorly by Flig.
+ * Their sum is F_J (in the model the muscles act as pure joint moments, so the inverse-dynamics
+ * joint force is the sum of everything that crosses the knee). Hence
+ *   Fax = Ftf cos phi_tf - Fq cos phi_q - Fh cos phi_h - Fg cos phi_g              (eq. 6)
+ *   Flig = Fap + Ftf sin phi_tf + Fq sin phi_q - Fh sin phi_h + Fg sin phi_g       (eq. 7')
+ *   F_ACL_linear = F0(theta) + (F100(theta) - F0(theta)) / 100 * Flig             (eq. 8)
+ *   F_ACL = softplus(F_ACL_linear) = (z + sqrt(z^2 + eps^2)) / 2, eps = acl_smooth
+ *
+ * How eq. 7' maps to the printed eq. 7, Fap = Ftf sin phi_tf + Fq sin phi_q - Fh sin phi_h +
+ * Fg sin phi_g + Flig: the printed equation is the xhat component of the sum above when its Fap
+ * is F_J . xhat (the anterior force of the femur on the tibia, = -Fap here) and its Flig is the
+ * ligaments' force on the tibia, anterior positive (= -Flig here). That printed Flig is negative
+ * when the ACL is taut, so it cannot be the argument of the printed eq. 8: Markolf's F100 is the
+ * ACL force under a 100 N anterior drawer, where the ligaments pull the tibia back by 100 N. Eq.
+ * 8 needs the drawer load, which is our Flig = -(printed Flig). With these definitions (and only
+ * with them, among the sign choices that keep eq. 6 as printed) the model shows what the paper
+ * and the ACL literature state: quadriceps pull at small flexion (phi_q > 0) loads the ACL,
+ * hamstring pull unloads it, compression with a posterior tibial slope loads it, and an anterior
+ * push on the lower leg (Markolf's test: Flig = 100 N, F_ACL = F100) loads it.
+ * Eq. 6 is printed exactly: Fax (compression positive) is the sum of the axial components.
+ *
+ * Ftf from eq. 6 is not clamped (a negative value would mean the muscles cannot balance a
+ * tensile joint load; the caller can see it). The ACL cannot push: F_ACL_linear < 0 (posterior
+ * shear beyond what F0 offsets) is mapped smoothly to ~0 by the softplus, which adds at most
+ * eps/2 at z = 0 and eps^2/(4 z) for z >> eps (0.025 N at 1000 N with eps = 10 N).
+ *
+ * Units: forces [N], angles [deg], theta = knee flexion [deg] = -knee_angle * 180/pi.
+ * Derivatives with respect to theta are per degree.
+ */
+#ifndef LO_KNEE_H
+#define LO_KNEE_H
+
+#include "knee_params.h"
+#include "lo_error.h"
+
+/* The compiled-in defaults (provenance in knee.c and lo_knee_provenance). */
+void lo_knee_params_default(lo_knee_params *p);
+
+/* Checks every field: 2..LO_KNEE_TABLE_MAX knots, strictly increasing theta in [-90, 180] deg,
+ * finite values within hard limits, extrapolation modes, -30 <= phi_tf <= 30, -90 <= phi_g <= 90,
+ * 0 < acl_smooth <= 1000 N. On failure err->pointer names the field under pointer_prefix
+ * (e.g. "/knee" gives "/knee/f100/theta/3"). */
+int lo_knee_params_validate(const lo_knee_params *p, const char *pointer_prefix, lo_error *err);
+/* Checks one table; pointer is the table's own pointer (e.g. "/knee/f100"). */
+int lo_knee_table_validate(const lo_knee_table *t, int is_angle, const char *pointer,
+                           lo_error *err);
+
+/* The table's value at theta [deg] (monotone cubic Hermite, C1, extrapolated per below/above)
+ * and, when dvalue is not NULL, its derivative [unit/deg]. The table must be valid. */
+double lo_knee_table_eval(const lo_knee_table *t, double theta, double *dvalue);
+
+/* One knee at one instant [N, deg]. */
+typedef struct lo_knee_loads {
+    double theta_deg;    /* knee flexion [deg] */
+    double fax;          /* axial load, compression positive [N] */
+    double fap;          /* anterior shear load on the tibia, ACL-straining positive [N] */
+    double fq, fh, fg;   /* quadriceps (RF + vasti), hamstrings, gastrocnemius forces [N] */
+    double phi_q_deg;    /* quadriceps line of action at theta [deg] */
+    double phi_h_deg;    /* hamstrings line of action at theta [deg] */
+    double ftf;          /* tibiofemoral contact force, eq. 6 [N] */
+    double flig;         /* anterior drawer load carried by the ligaments, eq. 7' [N] */
+    double f_acl_linear; /* eq. 8 as printed [N] (may be negative) */
+    double f_acl;        /* softplus(f_acl_linear) >= 0 [N] */
+} lo_knee_loads;
+
+/* Columns of the partials of lo_knee_loads_eval. */
+enum lo_knee_input {
+    LO_KNEE_IN_FAX = 0,
+    LO_KNEE_IN_FAP,
+    LO_KNEE_IN_FQ,
+    LO_KNEE_IN_FH,
+    LO_KNEE_IN_FG,
+    LO_KNEE_IN_THETA, /* per degree */
+    LO_KNEE_NIN
+};
+/* Rows of the partials of lo_knee_loads_eval. */
+enum lo_knee_result { LO_KNEE_OUT_FTF = 0, LO_KNEE_OUT_FLIG, LO_KNEE_OUT_FACL, LO_KNEE_NRES };
+
+/* Pure eqs. 6-8: from Fax, Fap, the muscle forces and theta. partials (when not NULL) receives
+ * d(ftf, flig, f_acl)/d(fax, fap, fq, fh, fg, theta_deg). Returns 0, or LO_EDOMAIN when an
+ * input or result is not finite. p must be valid (lo_knee_params_validate). */
+int lo_knee_loads_eval(const lo_knee_params *p, double theta_deg, double fax, double fap, double fq,
+                       double fh, double fg, lo_knee_loads *out,
+                       double partials[LO_KNEE_NRES][LO_KNEE_NIN]);
+
+/* Provenance of the default knee data, for result documents ("estimates"). */
+typedef struct lo_knee_provenance_entry {
+    const char *name;   /* parameter, e.g. "knee/f100" */
+    const char *tag;    /* "V", "D", "E", "R/E", "V-H" as in acl_and_ski_parameters.md */
+    const char *source; /* one sentence */
+} lo_knee_provenance_entry;
+/* The static list of provenance entries of lo_knee_params_default; *n receives its length. */
+const lo_knee_provenance_entry *lo_knee_provenance(int *n);
+
+#endif
