@@ -315,11 +315,13 @@ int lo_knee_loads_eval(const lo_knee_params *p, double theta_deg, double fax, do
         P[1][LO_KNEE_IN_FH] -= sh;
         P[1][LO_KNEE_IN_FG] += sg;
         P[1][LO_KNEE_IN_THETA] += (fq * cq * dphq - fh * ch * dphh) * LO_DEG;
-        /* F_ACL = softplus(f0 + slope Flig) */
+        /* F_ACL_linear = f0 + slope Flig, F_ACL = softplus(F_ACL_linear) */
+        for (int j = 0; j < LO_KNEE_NIN; j++)
+            P[2][j] = slope * P[1][j];
+        P[2][LO_KNEE_IN_THETA] += df0 + (df100 - df0) / 100.0 * flig;
         double dsp = 0.5 * (1.0 + z / r);
         for (int j = 0; j < LO_KNEE_NIN; j++)
-            P[2][j] = dsp * slope * P[1][j];
-        P[2][LO_KNEE_IN_THETA] += dsp * (df0 + (df100 - df0) / 100.0 * flig);
+            P[3][j] = dsp * P[2][j];
     }
     return isfinite(facl) && isfinite(ftf) ? 0 : LO_EDOMAIN;
 }

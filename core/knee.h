@@ -101,10 +101,17 @@ enum lo_knee_input {
     LO_KNEE_NIN
 };
 /* Rows of the partials of lo_knee_loads_eval. */
-enum lo_knee_result { LO_KNEE_OUT_FTF = 0, LO_KNEE_OUT_FLIG, LO_KNEE_OUT_FACL, LO_KNEE_NRES };
+enum lo_knee_result {
+    LO_KNEE_OUT_FTF = 0,
+    LO_KNEE_OUT_FLIG,
+    LO_KNEE_OUT_FACL_LINEAR,
+    LO_KNEE_OUT_FACL,
+    LO_KNEE_NRES
+};
 
 /* Pure eqs. 6-8: from Fax, Fap, the muscle forces and theta. partials (when not NULL) receives
- * d(ftf, flig, f_acl)/d(fax, fap, fq, fh, fg, theta_deg). Returns 0, or LO_EDOMAIN when an
+ * d(ftf, flig, f_acl_linear, f_acl)/d(fax, fap, fq, fh, fg, theta_deg) (rows enum
+ * lo_knee_result, columns enum lo_knee_input). Returns 0, or LO_EDOMAIN when an
  * input or result is not finite. p must be valid (lo_knee_params_validate). */
 int lo_knee_loads_eval(const lo_knee_params *p, double theta_deg, double fax, double fap, double fq,
                        double fh, double fg, lo_knee_loads *out,

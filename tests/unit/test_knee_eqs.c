@@ -182,9 +182,10 @@ static void test_partials(void)
             lo_knee_loads lp, lm;
             lo_knee_loads_eval(&p, ip[5], ip[0], ip[1], ip[2], ip[3], ip[4], &lp, NULL);
             lo_knee_loads_eval(&p, im[5], im[0], im[1], im[2], im[3], im[4], &lm, NULL);
-            double fd[3] = {(lp.ftf - lm.ftf) / (2 * h), (lp.flig - lm.flig) / (2 * h),
-                            (lp.f_acl - lm.f_acl) / (2 * h)};
-            for (int r = 0; r < 3; r++)
+            double fd[LO_KNEE_NRES] = {(lp.ftf - lm.ftf) / (2 * h), (lp.flig - lm.flig) / (2 * h),
+                                       (lp.f_acl_linear - lm.f_acl_linear) / (2 * h),
+                                       (lp.f_acl - lm.f_acl) / (2 * h)};
+            for (int r = 0; r < LO_KNEE_NRES; r++)
                 EXPECT_NEAR(P[r][j], fd[r], 1e-5 * (1 + fabs(fd[r])));
         }
     }
