@@ -118,18 +118,18 @@ typedef struct lo_ski_params {
                                            (negative: below the ankle) */
     double center_x;                    /* ski midpoint (centre of the middle segment) in
                                            the foot frame [m] */
+    double cm_y;                        /* ski segments' centre of mass above the base line [m] */
 } lo_ski_params;
 
 typedef struct lo_model_params {
     double body_mass;                    /* skier without equipment [kg] */
     double body_height;                  /* [m] */
     lo_segment_geom segref[LO_NSEGKIND]; /* gait2d reference segments for 75 kg, 1.80 m */
-    double foot_height;   /* reference ankle height above the sole (75 kg, 1.80 m) [m] */
-    lo_boot_mass boot;    /* boot, on each foot */
-    lo_boot_mass binding; /* binding + race plate, on each foot */
+    lo_boot_mass boot;                   /* boot, on each foot */
+    lo_boot_mass binding;                /* binding + race plate, on each foot */
     lo_ski_params ski;
     lo_snow_params snow;
-    lo_joint_limit hip_limit, knee_limit, ankle_limit;
+    lo_joint_limit hip_limit, knee_limit; /* the ankle's restraint is the boot (boot_moment) */
     lo_boot_params boot_moment;
     lo_muscle_params muscles[LO_PARAM_NMUS]; /* order of enum lo_muscle (model.h) */
     lo_muscle_shared muscle_shared;
@@ -149,6 +149,19 @@ int lo_model_params_validate(const lo_model_params *p, lo_error *err);
 
 /* Segment geometry after scaling by body mass and height (gait2d rules), without equipment. */
 void lo_model_segment_geom(const lo_model_params *p, enum lo_segment_kind k, lo_segment_geom *out);
+
+/* Ski segment i (0 = tail .. 8 = tip, 4 = the middle one under the boot) in a frame with its
+ * origin at the segment's tail-side end on the base line and x towards the tip: mass, inertia of
+ * a thin rod m l^2/12 about the CM, cm = (l/2, cm_y), length l = ski length / 9. */
+void lo_model_ski_segment_geom(const lo_model_params *p, int i, lo_segment_geom *out);
+
+/* The composite foot body in the foot frame (origin at the ankle): scaled foot + boot + binding +
+ * middle ski segment (centred at (center_x, base_y + cm_y)); inertia about the composite CM,
+ * length = the scaled foot length. */
+void lo_model_foot_body_geom(const lo_model_params *p, lo_segment_geom *out);
+
+/* Damping of ski joint j (0..7): damping_time * joint_k[j] [N m s/rad]. */
+double lo_model_ski_joint_damping(const lo_model_params *p, int j);
 
 /* Body weight used for reporting (BW): body_mass * gravity [N]; equipment excluded. */
 double lo_model_params_body_weight(const lo_model_params *p);

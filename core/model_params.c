@@ -1,0 +1,569 @@
+/*
+ * model_params.c: the default skier and the one parameter table.
+ *
+ * The table below lists every number of lo_model_params (except the knee data, which the knee
+ * model owns: knee.c, api/knee_json.c) once, with its JSON name, unit, allowed range, provenance,
+ * an estimate flag and a sentence of documentation. The JSON loader, the range checks and
+ * `landopt model describe` all walk it, so a parameter added here is loadable, checked and
+ * documented at once. Entries marked per-muscle expand to one entry per muscle, named
+ * "muscles.<lo_muscle_name(j)>.<field>".
+ *
+ * Provenance tags follow shared/reference/acl_and_ski_parameters.md: [V] checked against a
+ * source, [V-H] Heinrich et al. 2020, [D] derived, [E] engineering estimate (is_estimate = 1).
+ *
+ * Defaults, and why:
+ * - Segments: gait2d's Winter (2005) values for 75 kg, 1.80 m as in the gait2dc parameter file
+ *   (gait2d_parameters.md 1.3, source G2DC), scaled by mass and height with gait2d's rules.
+ * - Body mass 79.4 kg [D]: Heinrich 2020 reports the baseline peak ACL force as 1.13 BW = 880 N,
+ *   so BW = 779 N and m = 779/9.81. BW (for reporting) is body mass x g, equipment excluded.
+ *   Height 1.80 m [E] (gait2d's reference; the paper does not give it).
+ * - Equipment per foot [E]: race boot 2.2 kg, binding + race plate 2.2 kg; skis 2.11 m [V-H] of
+ *   9 segments, masses and joint springs from the laminate estimate of acl_and_ski_parameters.md
+ *   3.2, damping c_i = 2 ms x k_i; ski base 0.15 m below the ankle (gait2d ankle height 0.07 m,
+ *   boot sole ~0.03 m, stand height ~0.05 m), ski midpoint 0.06 m ahead of the ankle (the boot
+ *   centre mark over the ski's centre).
+ * - Joint limits: gait2d MAN table 2.1 (K 5000 N m/rad, phi0 2 deg, B 0.1 N m s/rad; hip -30..160
+ *   deg, knee -160..5 deg). No ankle limit: the boot restrains the ankle.
+ * - Boot [E] (3.4): forward 7 N m/deg beyond a neutral lean of 15 deg, unloading at 60 %, rear
+ *   35 N m/deg after 3 deg of free play, blend speed 0.1 rad/s, smoothing 1 deg.
+ * - Snow [E] (3.3): 1e6 N/m per segment, Hunt-Crossley 0.75 s/m, smoothing 0.5 mm, mu 0.05,
+ *   friction speed scale 0.1 m/s (skis slide at 20-30 m/s, so tanh(vx/v0) is 1 in practice).
+ * - Slope 26 deg [E/D]: the paper's trunk lean of 54.9 deg to the vertical against a trunk about
+ *   28 deg ahead of the slope normal implies a 25-30 deg landing slope (reference 4).
+ * - Muscles: Gerritsen et al. 1996 via gait2d (table 3.1) [V]; shared constants of the implicit
+ *   gait2d as in its parameter file (table 3.2, column VM: umax 0.05, Vmax 10 Lceopt/s, Tact
+ *   0.05 s, Tdeact 0.06 s, Arel 0.25, gmax 1.5, damping 0.001), because Heinrich's model is the
+ *   implicit gait2d formulation (van den Bogert et al. 2011); linear SEE/PEE terms 0.01 Fmax/m
+ *   as in the G2D code.
+ */
+#include "model_params.h"
+#include "knee.h"
+#include "model.h"
+
+#include <math.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <string.h>
+
+#define DEG (M_PI / 180.0)
+
+/* ---- defaults -------------------------------------------------------------------------- */
+
+/* Gerritsen et al. 1996 via gait2d_parameters.md table 3.1 (right side; left is identical). */
+static const lo_muscle_params muscle_defaults[8] = {
+    /* fmax  lceopt width  peeslack seeslack l0     arm hip, knee, ankle */
+    {1500, 0.102, 1.298, 1.2, 0.142, 0.248, {0.05, 0, 0}},        /* iliopsoas */
+    {3000, 0.200, 0.625, 1.2, 0.157, 0.271, {-0.062, 0, 0}},      /* glutei */
+    {3000, 0.104, 1.197, 1.2, 0.334, 0.383, {-0.072, -0.034, 0}}, /* hamstrings */
+    {1200, 0.081, 1.443, 1.4, 0.398, 0.474, {0.034, 0.050, 0}},   /* rectus femoris */
+    {7000, 0.093, 0.627, 1.4, 0.223, 0.271, {0, 0.042, 0}},       /* vasti */
+    {3000, 0.055, 0.888, 1.2, 0.420, 0.487, {0, -0.020, -0.053}}, /* gastrocnemius */
+    {4000, 0.055, 1.039, 1.2, 0.245, 0.284, {0, 0, -0.053}},      /* soleus */
+    {2500, 0.082, 0.442, 1.2, 0.317, 0.381, {0, 0, 0.037}},       /* tibialis anterior */
+};
+
+void lo_model_params_default(lo_model_params *p)
+{
+    memset(p, 0, sizeof *p);
+    p->body_mass = 779.0 / 9.81; /* 79.4 kg */
+    p->body_height = 1.80;
+    /* Winter 2005 via gait2dc_par.xls (gait2d_parameters.md 1.3) */
+    p->segref[LO_SEG_TRUNK] = (lo_segment_geom){50.85, 3.177718213017602, {0, 0.315504}, 0.504};
+    p->segref[LO_SEG_THIGH] = (lo_segment_geom){7.5, 0.1521750618675001, {0, -0.190953}, 0.441};
+    p->segref[LO_SEG_SHANK] =
+        (lo_segment_geom){3.4875, 0.062365344632567994, {0, -0.1917324}, 0.4428};
+    p->segref[LO_SEG_FOOT] = (lo_segment_geom){1.0875, 0.01836744174, {0.0768, -0.0351}, 0.2736};
+
+    p->ski.length = 2.11;
+    static const double segm[9] = {0.25, 0.29, 0.32, 0.33, 0.33, 0.33, 0.32, 0.28, 0.26};
+    static const double jk[8] = {803, 1926, 3097, 2951, 3313, 2423, 1202, 382};
+    memcpy(p->ski.seg_mass, segm, sizeof segm);
+    memcpy(p->ski.joint_k, jk, sizeof jk);
+    p->ski.damping_time = 0.002;
+    p->ski.base_y = -0.15;
+    p->ski.center_x = 0.06;
+    p->ski.cm_y = 0.008;
+
+    p->boot = (lo_boot_mass){2.2, {0.04, -0.02}, 0.03};
+    p->binding = (lo_boot_mass){2.2, {0.06, -0.12}, 0.066};
+
+    p->snow = (lo_snow_params){
+        .stiffness = 1e6, .damping = 0.75, .y0 = 5e-4, .k_lin = 0.0, .mu = 0.05, .v0 = 0.1};
+
+    p->hip_limit = (lo_joint_limit){-30 * DEG, 160 * DEG, 5000, 2 * DEG, 0.1};
+    p->knee_limit = (lo_joint_limit){-160 * DEG, 5 * DEG, 5000, 2 * DEG, 0.1};
+
+    p->boot_moment = (lo_boot_params){.neutral = 15 * DEG,
+                                      .k_forward = 7 / DEG,
+                                      .k_rear = 35 / DEG,
+                                      .free_play = 3 * DEG,
+                                      .unload_ratio = 0.6,
+                                      .omega0 = 0.1,
+                                      .smooth = 1 * DEG,
+                                      .damping = 0.1};
+
+    for (int j = 0; j < LO_PARAM_NMUS; j++)
+        p->muscles[j] = muscle_defaults[j % 8];
+    p->muscle_shared = (lo_muscle_shared){.kpee = 1.0,
+                                          .umax = 0.05,
+                                          .vmax = 10.0,
+                                          .tact = 0.05,
+                                          .tdeact = 0.06,
+                                          .arel = 0.25,
+                                          .gmax = 1.5,
+                                          .damping = 0.001,
+                                          .see_lin = 0.01,
+                                          .pee_lin = 0.01};
+    lo_knee_params_default(&p->knee);
+    p->gravity = 9.81;
+    p->slope = 26 * DEG;
+}
+
+/* ---- the table -------------------------------------------------------------------------- */
+
+typedef struct param_def {
+    const char *name; /* full dotted name, or the field name for per-muscle entries */
+    int per_muscle;   /* 1: offset is within lo_muscle_params, repeated for each muscle */
+    int n;            /* values (1 or array length) */
+    size_t offset;
+    double min, max;
+    const char *unit, *prov;
+    int est;
+    const char *doc;
+} param_def;
+
+#define OFF(f)  offsetof(lo_model_params, f)
+#define MOFF(f) offsetof(lo_muscle_params, f)
+#define G2DC    "gait2d (G2DC gait2dc_par.xls, Winter 2005), gait2d_parameters.md 1.3"
+#define MAN21   "gait2d MAN table 2.1 (gait2d_parameters.md 2.1)"
+#define GERR    "Gerritsen et al. 1996 via gait2d (gait2d_parameters.md 3.1)"
+#define VM32    "gait2d implicit, gait2d_par section 3 (gait2d_parameters.md 3.2, column VM)"
+#define G2DCODE "gait2d code G2D (gait2d_parameters.md 3.4)"
+#define SKI32   "[E] laminate estimate, acl_and_ski_parameters.md 3.2"
+#define SNOW33  "[E] acl_and_ski_parameters.md 3.3"
+#define BOOT34  "[E] acl_and_ski_parameters.md 3.4 (Eberle et al. 2017 shape)"
+
+#define SEG(key, idx, label)                                                                       \
+    {"segments." key ".mass",                                                                      \
+     0,                                                                                            \
+     1,                                                                                            \
+     OFF(segref[idx].mass),                                                                        \
+     0.1,                                                                                          \
+     200,                                                                                          \
+     "kg",                                                                                         \
+     G2DC,                                                                                         \
+     0,                                                                                            \
+     label " mass for the 75 kg reference (scaled by body.mass/75)"},                              \
+        {"segments." key ".inertia",                                                               \
+         0,                                                                                        \
+         1,                                                                                        \
+         OFF(segref[idx].inertia),                                                                 \
+         1e-5,                                                                                     \
+         50,                                                                                       \
+         "kg m^2",                                                                                 \
+         G2DC,                                                                                     \
+         0,                                                                                        \
+         label " moment of inertia about the CM for 75 kg, 1.80 m (scaled by "                     \
+               "(M/75)(H/1.8)^2)"},                                                                \
+        {"segments." key ".cm",                                                                    \
+         0,                                                                                        \
+         2,                                                                                        \
+         OFF(segref[idx].cm),                                                                      \
+         -1.5,                                                                                     \
+         1.5,                                                                                      \
+         "m",                                                                                      \
+         G2DC,                                                                                     \
+         0,                                                                                        \
+         label " centre of mass (x, y) in the segment frame for 1.80 m (scaled by H/1.8)"},        \
+    {                                                                                              \
+        "segments." key ".length", 0, 1, OFF(segref[idx].length), 0.01, 2.0, "m", G2DC, 0,         \
+            label " length for 1.80 m (scaled by H/1.8)"                                           \
+    }
+
+#define LIMIT(key, f, label)                                                                       \
+    {"limits." key ".min",                                                                         \
+     0,                                                                                            \
+     1,                                                                                            \
+     OFF(f.min),                                                                                   \
+     -M_PI,                                                                                        \
+     M_PI,                                                                                         \
+     "rad",                                                                                        \
+     MAN21,                                                                                        \
+     0,                                                                                            \
+     label ": lower end of the free range"},                                                       \
+        {"limits." key ".max",                                                                     \
+         0,                                                                                        \
+         1,                                                                                        \
+         OFF(f.max),                                                                               \
+         -M_PI,                                                                                    \
+         M_PI,                                                                                     \
+         "rad",                                                                                    \
+         MAN21,                                                                                    \
+         0,                                                                                        \
+         label ": upper end of the free range"},                                                   \
+        {"limits." key ".k",                                                                       \
+         0,                                                                                        \
+         1,                                                                                        \
+         OFF(f.k),                                                                                 \
+         0,                                                                                        \
+         1e6,                                                                                      \
+         "N m/rad",                                                                                \
+         MAN21,                                                                                    \
+         0,                                                                                        \
+         label ": stiffness beyond the range"},                                                    \
+        {"limits." key ".phi0",                                                                    \
+         0,                                                                                        \
+         1,                                                                                        \
+         OFF(f.phi0),                                                                              \
+         1e-4,                                                                                     \
+         0.5,                                                                                      \
+         "rad",                                                                                    \
+         MAN21,                                                                                    \
+         0,                                                                                        \
+         label ": soft-plus smoothing width"},                                                     \
+    {                                                                                              \
+        "limits." key ".b", 0, 1, OFF(f.b), 0, 100, "N m s/rad", MAN21, 0,                         \
+            label ": viscous damping"                                                              \
+    }
+
+static const param_def defs[] = {
+    {"body.mass", 0, 1, OFF(body_mass), 20, 200, "kg", "[D] Heinrich 2020: 880 N = 1.13 BW", 0,
+     "body mass without equipment; BW for reporting = body.mass * environment.gravity"},
+    {"body.height", 0, 1, OFF(body_height), 1.0, 2.5, "m", "[E] gait2d reference height", 1,
+     "body height (scales segment lengths)"},
+    SEG("trunk", LO_SEG_TRUNK, "trunk (head, arms, torso)"),
+    SEG("thigh", LO_SEG_THIGH, "thigh"),
+    SEG("shank", LO_SEG_SHANK, "shank"),
+    SEG("foot", LO_SEG_FOOT, "foot (without boot)"),
+    {"boot.mass", 0, 1, OFF(boot.mass), 0, 10, "kg", "[E] acl_and_ski_parameters.md 3.2", 1,
+     "ski boot mass on each foot (part of the foot body)"},
+    {"boot.cm", 0, 2, OFF(boot.cm), -0.5, 0.5, "m", "[E]", 1,
+     "boot centre of mass in the foot frame (origin ankle, x forward, y up)"},
+    {"boot.inertia", 0, 1, OFF(boot.inertia), 0, 1, "kg m^2", "[E]", 1,
+     "boot moment of inertia about its CM"},
+    {"binding.mass", 0, 1, OFF(binding.mass), 0, 10, "kg", "[E] acl_and_ski_parameters.md 3.2", 1,
+     "binding + race plate mass on each foot (part of the foot body)"},
+    {"binding.cm", 0, 2, OFF(binding.cm), -0.5, 0.5, "m", "[E]", 1,
+     "binding + plate centre of mass in the foot frame"},
+    {"binding.inertia", 0, 1, OFF(binding.inertia), 0, 1, "kg m^2", "[E] 2.2 kg x 0.6 m rod", 1,
+     "binding + plate moment of inertia about its CM"},
+    {"ski.length", 0, 1, OFF(ski.length), 1.0, 2.5, "m", "[V-H] Heinrich 2020", 0,
+     "nominal ski length; 9 rigid segments of length/9"},
+    {"ski.segment_mass", 0, LO_PARAM_NSKISEG, OFF(ski.seg_mass), 0.01, 3, "kg", SKI32, 1,
+     "mass of each ski segment, tail to tip (index 4 is fixed under the boot)"},
+    {"ski.joint_stiffness", 0, LO_PARAM_NSKIJOINT, OFF(ski.joint_k), 1, 1e6, "N m/rad", SKI32, 1,
+     "bending spring k_i = EI(s_i)/segment length of each ski joint, tail to tip"},
+    {"ski.damping_time", 0, 1, OFF(ski.damping_time), 0, 0.1, "s", SKI32, 1,
+     "stiffness-proportional joint damping c_i = damping_time * k_i"},
+    {"ski.base_y", 0, 1, OFF(ski.base_y), -0.4, -0.02, "m", "[E] ankle height + boot sole + stand",
+     1, "ski base line in the foot frame (the ankle is this far above the running surface)"},
+    {"ski.center_x", 0, 1, OFF(ski.center_x), -0.3, 0.3, "m", "[E] boot centre over ski centre", 1,
+     "ski midpoint (centre of the middle segment) along the foot frame x"},
+    {"ski.cm_y", 0, 1, OFF(ski.cm_y), 0, 0.05, "m", "[E] half the ski thickness", 1,
+     "ski segment centre of mass above the base line"},
+    {"snow.stiffness", 0, 1, OFF(snow.stiffness), 1e3, 1e9, "N/m", SNOW33, 1,
+     "normal stiffness per ski segment (Moessner hardness x segment area: 1.5e6-1.5e7)"},
+    {"snow.damping", 0, 1, OFF(snow.damping), 0, 10, "s/m", SNOW33, 1,
+     "Hunt-Crossley damping: Fy = k d (1 - damping vy)"},
+    {"snow.y0", 0, 1, OFF(snow.y0), 1e-6, 0.05, "m", "[E] gait2d smoothing (MAN 2.8)", 1,
+     "soft-plus smoothing of the penetration d = (sqrt(y^2 + y0^2) - y)/2"},
+    {"snow.k_lin", 0, 1, OFF(snow.k_lin), 0, 1e4, "N/m", "[E] gait2d code's - y term", 1,
+     "bidirectional linear normal term -k_lin y (0: off)"},
+    {"snow.mu", 0, 1, OFF(snow.mu), 0, 1, "-", SNOW33, 1, "ski-snow Coulomb friction coefficient"},
+    {"snow.v0", 0, 1, OFF(snow.v0), 1e-4, 10, "m/s", SNOW33, 1,
+     "velocity scale of the friction's smoothed sign tanh(vx/v0)"},
+    LIMIT("hip", hip_limit, "hip"),
+    LIMIT("knee", knee_limit, "knee"),
+    {"boot.neutral", 0, 1, OFF(boot_moment.neutral), -0.5, 0.8, "rad", BOOT34, 1,
+     "built-in forward lean: ankle angle (dorsiflexion +) where forward loading starts"},
+    {"boot.k_forward", 0, 1, OFF(boot_moment.k_forward), 0, 1e5, "N m/rad", BOOT34, 1,
+     "forward (dorsiflexion) loading stiffness (default 7 N m/deg)"},
+    {"boot.k_rear", 0, 1, OFF(boot_moment.k_rear), 0, 1e5, "N m/rad", BOOT34, 1,
+     "rear-spoiler stiffness beyond the free play (default 35 N m/deg)"},
+    {"boot.free_play", 0, 1, OFF(boot_moment.free_play), 0, 0.5, "rad", BOOT34, 1,
+     "free play behind the neutral angle before the rear spoiler acts"},
+    {"boot.unload_ratio", 0, 1, OFF(boot_moment.unload_ratio), 0.05, 1, "-", BOOT34, 1,
+     "unloading-branch moment / loading-branch moment at the same angle (1: no hysteresis)"},
+    {"boot.omega0", 0, 1, OFF(boot_moment.omega0), 1e-3, 10, "rad/s", BOOT34, 1,
+     "angular-velocity scale of the smooth loading/unloading blend"},
+    {"boot.smooth", 0, 1, OFF(boot_moment.smooth), 1e-4, 0.2, "rad", BOOT34, 1,
+     "soft-plus smoothing width of the branches"},
+    {"boot.damping", 0, 1, OFF(boot_moment.damping), 0, 100, "N m s/rad",
+     "[E] as gait2d joint damping", 1, "additional linear ankle damping"},
+    {"fmax", 1, 1, MOFF(fmax), 1, 20000, "N", GERR, 0, "maximal isometric force"},
+    {"lceopt", 1, 1, MOFF(lceopt), 0.005, 0.5, "m", GERR, 0, "optimal fibre length"},
+    {"width", 1, 1, MOFF(width), 0.05, 3, "Lceopt", GERR, 0, "width of the force-length curve"},
+    {"peeslack", 1, 1, MOFF(peeslack), 0.5, 3, "Lceopt", GERR, 0,
+     "slack length of the parallel elastic element"},
+    {"seeslack", 1, 1, MOFF(seeslack), 0.005, 1.0, "m", GERR, 0, "tendon (SEE) slack length"},
+    {"l0", 1, 1, MOFF(l0), 0.02, 1.5, "m", GERR, 0, "muscle-tendon length with all angles zero"},
+    {"arm", 1, 3, MOFF(arm), -0.2, 0.2, "m", GERR, 0,
+     "moment arms (hip, knee, ankle of the own side): Lm = l0 - sum arm_j angle_j"},
+    {"muscle_shared.kpee", 0, 1, OFF(muscle_shared.kpee), 0, 100, "Fmax/Lceopt^2", VM32, 0,
+     "quadratic PEE stiffness"},
+    {"muscle_shared.umax", 0, 1, OFF(muscle_shared.umax), 0.005, 0.3, "-", VM32, 0,
+     "tendon strain at Fmax (kSEE = 1/(umax seeslack)^2)"},
+    {"muscle_shared.vmax", 0, 1, OFF(muscle_shared.vmax), 1, 30, "Lceopt/s", VM32, 0,
+     "maximal shortening velocity"},
+    {"muscle_shared.tact", 0, 1, OFF(muscle_shared.tact), 1e-3, 1, "s", VM32, 0,
+     "activation time constant (He et al. 1991)"},
+    {"muscle_shared.tdeact", 0, 1, OFF(muscle_shared.tdeact), 1e-3, 1, "s", VM32, 0,
+     "deactivation time constant (>= tact)"},
+    {"muscle_shared.arel", 0, 1, OFF(muscle_shared.arel), 0.05, 1, "-", VM32, 0,
+     "Hill's relative a (force-velocity curvature)"},
+    {"muscle_shared.gmax", 0, 1, OFF(muscle_shared.gmax), 1.01, 3, "Fmax", VM32, 0,
+     "maximal eccentric force"},
+    {"muscle_shared.damping", 0, 1, OFF(muscle_shared.damping), 0, 0.1, "Fmax s/Lceopt", VM32, 0,
+     "contractile-element damping"},
+    {"muscle_shared.see_lin", 0, 1, OFF(muscle_shared.see_lin), 0, 10, "Fmax/m", G2DCODE, 0,
+     "linear SEE stiffness (also below slack, keeps the Jacobian regular)"},
+    {"muscle_shared.pee_lin", 0, 1, OFF(muscle_shared.pee_lin), 0, 10, "Fmax/m", G2DCODE, 0,
+     "linear PEE stiffness per metre of fibre length"},
+    {"environment.gravity", 0, 1, OFF(gravity), 0, 30, "m/s^2", "gait2d (gait2d_parameters.md 1.4)",
+     0, "gravitational acceleration"},
+    {"environment.slope", 0, 1, OFF(slope), -M_PI / 3, M_PI / 3, "rad",
+     "[E/D] trunk lean 54.9 deg to the vertical (Heinrich 2020) implies 25-30 deg", 1,
+     "landing-slope inclination; gravity is g (sin slope, -cos slope) in the slope frame"},
+};
+#define NDEFS ((int)(sizeof defs / sizeof defs[0]))
+
+int lo_model_params_count(void)
+{
+    int n = 0;
+    for (int i = 0; i < NDEFS; i++)
+        n += defs[i].per_muscle ? LO_PARAM_NMUS : 1;
+    return n;
+}
+
+int lo_model_params_info(int i, lo_param_info *out)
+{
+    if (i < 0) return LO_ENOTFOUND;
+    for (int k = 0; k < NDEFS; k++) {
+        const param_def *d = &defs[k];
+        int cnt = d->per_muscle ? LO_PARAM_NMUS : 1;
+        if (i >= cnt) {
+            i -= cnt;
+            continue;
+        }
+        if (d->per_muscle) {
+            const char *mn = lo_muscle_name(i);
+            snprintf(out->name, sizeof out->name, "muscles.%s.%s", mn ? mn : "?", d->name);
+            out->offset = OFF(muscles) + (size_t)i * sizeof(lo_muscle_params) + d->offset;
+        } else {
+            snprintf(out->name, sizeof out->name, "%s", d->name);
+            out->offset = d->offset;
+        }
+        out->type = d->n > 1 ? LO_PARAM_ARRAY : LO_PARAM_DOUBLE;
+        out->n = d->n;
+        out->min = d->min;
+        out->max = d->max;
+        out->unit = d->unit;
+        out->provenance = d->prov;
+        out->is_estimate = d->est;
+        out->doc = d->doc;
+        return 0;
+    }
+    return LO_ENOTFOUND;
+}
+
+int lo_model_params_find(const char *name)
+{
+    lo_param_info info;
+    int n = lo_model_params_count();
+    for (int i = 0; i < n; i++)
+        if (lo_model_params_info(i, &info) == 0 && !strcmp(info.name, name)) return i;
+    return -1;
+}
+
+double *lo_model_params_value(lo_model_params *p, const lo_param_info *info)
+{
+    return (double *)((char *)p + info->offset);
+}
+
+const double *lo_model_params_cvalue(const lo_model_params *p, const lo_param_info *info)
+{
+    return (const double *)((const char *)p + info->offset);
+}
+
+/* "muscles.vasti_r.arm" + index 1 -> "/muscles/vasti_r/arm/1" (index < 0: no index). */
+static void name_to_pointer(const char *name, int index, char *buf, size_t n)
+{
+    size_t k = 0;
+    if (k + 1 < n) buf[k++] = '/';
+    for (const char *c = name; *c && k + 1 < n; c++)
+        buf[k++] = *c == '.' ? '/' : *c;
+    buf[k] = 0;
+    if (index >= 0) snprintf(buf + k, n - k, "/%d", index);
+}
+
+int lo_model_params_validate(const lo_model_params *p, lo_error *err)
+{
+    lo_param_info info;
+    char ptr[LO_ERROR_POINTER_MAX];
+    int n = lo_model_params_count();
+    for (int i = 0; i < n; i++) {
+        lo_model_params_info(i, &info);
+        const double *v = lo_model_params_cvalue(p, &info);
+        for (int j = 0; j < info.n; j++) {
+            if (isfinite(v[j]) && v[j] >= info.min && v[j] <= info.max) continue;
+            name_to_pointer(info.name, info.n > 1 ? j : -1, ptr, sizeof ptr);
+            return lo_error_set(
+                err, LO_EINVAL, ptr, "%s%s%d%s is %g; it must be a number from %g to %g %s (%s)",
+                info.name, info.n > 1 ? "[" : "", info.n > 1 ? j : 0, info.n > 1 ? "]" : "", v[j],
+                info.min, info.max, info.unit, info.doc);
+        }
+    }
+    /* cross-field rules */
+    const lo_joint_limit *lim[2] = {&p->hip_limit, &p->knee_limit};
+    static const char *limname[2] = {"/limits/hip/max", "/limits/knee/max"};
+    for (int k = 0; k < 2; k++)
+        if (!(lim[k]->max > lim[k]->min))
+            return lo_error_set(err, LO_EINVAL, limname[k],
+                                "the joint limit's max (%g rad) must be above its min (%g rad)",
+                                lim[k]->max, lim[k]->min);
+    if (p->muscle_shared.tact > p->muscle_shared.tdeact)
+        return lo_error_set(err, LO_EINVAL, "/muscle_shared/tact",
+                            "tact (%g s) must not exceed tdeact (%g s): He et al. 1991 needs "
+                            "c1 = 1/tact - 1/tdeact >= 0",
+                            p->muscle_shared.tact, p->muscle_shared.tdeact);
+    return lo_knee_params_validate(&p->knee, "/knee", err);
+}
+
+/* ---- derived geometry ------------------------------------------------------------------- */
+
+void lo_model_segment_geom(const lo_model_params *p, enum lo_segment_kind k, lo_segment_geom *out)
+{
+    /* gait2d G2D Scale (gait2d_parameters.md 1.3) */
+    double sm = p->body_mass / 75.0, sl = p->body_height / 1.8;
+    const lo_segment_geom *r = &p->segref[k];
+    out->mass = r->mass * sm;
+    out->inertia = r->inertia * sm * sl * sl;
+    out->cm[0] = r->cm[0] * sl;
+    out->cm[1] = r->cm[1] * sl;
+    out->length = r->length * sl;
+}
+
+void lo_model_ski_segment_geom(const lo_model_params *p, int i, lo_segment_geom *out)
+{
+    double l = p->ski.length / LO_PARAM_NSKISEG;
+    double m = (i >= 0 && i < LO_PARAM_NSKISEG) ? p->ski.seg_mass[i] : 0.0;
+    out->mass = m;
+    out->inertia = m * l * l / 12.0;
+    out->cm[0] = 0.5 * l;
+    out->cm[1] = p->ski.cm_y;
+    out->length = l;
+}
+
+void lo_model_foot_body_geom(const lo_model_params *p, lo_segment_geom *out)
+{
+    lo_segment_geom foot, ski;
+    lo_model_segment_geom(p, LO_SEG_FOOT, &foot);
+    lo_model_ski_segment_geom(p, LO_PARAM_MIDSEG, &ski);
+    double m[4] = {foot.mass, p->boot.mass, p->binding.mass, ski.mass};
+    double I[4] = {foot.inertia, p->boot.inertia, p->binding.inertia, ski.inertia};
+    double c[4][2] = {{foot.cm[0], foot.cm[1]},
+                      {p->boot.cm[0], p->boot.cm[1]},
+                      {p->binding.cm[0], p->binding.cm[1]},
+                      {p->ski.center_x, p->ski.base_y + p->ski.cm_y}};
+    double M = 0, C[2] = {0, 0};
+    for (int k = 0; k < 4; k++) {
+        M += m[k];
+        C[0] += m[k] * c[k][0];
+        C[1] += m[k] * c[k][1];
+    }
+    C[0] /= M;
+    C[1] /= M;
+    double J = 0;
+    for (int k = 0; k < 4; k++) {
+        double dx = c[k][0] - C[0], dy = c[k][1] - C[1];
+        J += I[k] + m[k] * (dx * dx + dy * dy); /* parallel axes */
+    }
+    out->mass = M;
+    out->inertia = J;
+    out->cm[0] = C[0];
+    out->cm[1] = C[1];
+    out->length = foot.length;
+}
+
+double lo_model_ski_joint_damping(const lo_model_params *p, int j)
+{
+    return (j >= 0 && j < LO_PARAM_NSKIJOINT) ? p->ski.damping_time * p->ski.joint_k[j] : 0.0;
+}
+
+double lo_model_params_body_weight(const lo_model_params *p)
+{
+    return p->body_mass * p->gravity;
+}
+
+double lo_model_params_total_mass(const lo_model_params *p)
+{
+    double m = p->body_mass + 2.0 * (p->boot.mass + p->binding.mass);
+    for (int i = 0; i < LO_PARAM_NSKISEG; i++)
+        m += 2.0 * p->ski.seg_mass[i];
+    return m;
+}
+
+/* ---- hash and estimates ----------------------------------------------------------------- */
+
+static uint64_t fnv_bytes(uint64_t h, const void *data, size_t n)
+{
+    const unsigned char *b = data;
+    for (size_t i = 0; i < n; i++) {
+        h ^= b[i];
+        h *= 1099511628211ULL;
+    }
+    return h;
+}
+
+static uint64_t fnv_double(uint64_t h, double v)
+{
+    if (v == 0) v = 0; /* -0 and +0 hash alike */
+    uint64_t bits;
+    memcpy(&bits, &v, sizeof bits);
+    unsigned char b[8];
+    for (int i = 0; i < 8; i++)
+        b[i] = (unsigned char)(bits >> (8 * i)); /* little-endian */
+    return fnv_bytes(h, b, 8);
+}
+
+static uint64_t fnv_table(uint64_t h, const lo_knee_table *t)
+{
+    h = fnv_double(h, t->n);
+    for (int i = 0; i < t->n && i < LO_KNEE_TABLE_MAX; i++) {
+        h = fnv_double(h, t->theta[i]);
+        h = fnv_double(h, t->value[i]);
+    }
+    h = fnv_double(h, t->below);
+    return fnv_double(h, t->above);
+}
+
+void lo_model_params_hash(const lo_model_params *p, char hex[17])
+{
+    uint64_t h = 14695981039346656037ULL;
+    lo_param_info info;
+    int n = lo_model_params_count();
+    for (int i = 0; i < n; i++) {
+        lo_model_params_info(i, &info);
+        h = fnv_bytes(h, info.name, strlen(info.name) + 1);
+        const double *v = lo_model_params_cvalue(p, &info);
+        for (int j = 0; j < info.n; j++)
+            h = fnv_double(h, v[j]);
+    }
+    h = fnv_bytes(h, "knee", 5);
+    h = fnv_table(h, &p->knee.phi_q);
+    h = fnv_table(h, &p->knee.phi_h);
+    h = fnv_table(h, &p->knee.f0);
+    h = fnv_table(h, &p->knee.f100);
+    h = fnv_double(h, p->knee.phi_g);
+    h = fnv_double(h, p->knee.phi_tf);
+    h = fnv_double(h, p->knee.acl_smooth);
+    snprintf(hex, 17, "%016llx", (unsigned long long)h);
+}
+
+void lo_model_params_estimates(void (*fn)(const lo_param_info *info, void *ctx), void *ctx)
+{
+    lo_param_info info;
+    int n = lo_model_params_count();
+    for (int i = 0; i < n; i++)
+        if (lo_model_params_info(i, &info) == 0 && info.is_estimate) fn(&info, ctx);
+}
