@@ -67,8 +67,9 @@ void lo_mb_geom_skier(const lo_mb_skier_dims *d, lo_mb_geom *g)
             lo_mb_body *s = &b[ski_body(side, j)];
             int tail = j <= 4; /* tail-side joint: the child is the tail-side segment j */
             s->sign = tail ? -1 : 1;
-            s->mass = d->ski_seg_mass;
-            s->inertia = d->ski_seg_inertia;
+            int seg = tail ? j : j + 1; /* 1..9 */
+            s->mass = d->ski_seg_mass[seg - 1];
+            s->inertia = s->mass * L * L / 12;
             s->cm[0] = tail ? -0.5 * L : 0.5 * L;
             s->cm[1] = d->ski_seg_cm_y;
             s->distal[0] = tail ? -L : L;

@@ -86,7 +86,9 @@ typedef struct lo_mb_skier_dims {
                                                    segment; inertia about the composite CM */
     double foot_toe[2];                         /* drawing point of the foot (ankle frame) [m] */
     double ski_seg_length;                      /* length of one of the 9 ski segments [m] */
-    double ski_seg_mass, ski_seg_inertia;       /* one free ski segment [kg, kg m^2] */
+    double ski_seg_mass[9];                     /* per segment, tail to tip [kg]; [4] (the
+                                                   middle one) belongs to the foot body and
+                                                   is ignored here; inertia m L^2/12 */
     double ski_seg_cm_y;                        /* CM height above the ski base [m] */
     double ski_center_x;                        /* middle segment centre, foot frame x [m] */
     double ski_base_y;                          /* ski base line, foot frame y (< 0) [m] */
