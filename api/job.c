@@ -1,0 +1,878 @@
+/*
+ * job.c: parsing and validation of a job document (api/FORMATS.md, "Job"; runner.h).
+ *
+ * Everything a job says is checked here, before it is queued, so a solve never starts on input
+ * that could have been refused: JSON types, ranges from one settings table (below), array
+ * lengths, unknown members (refused, so a misspelt field never passes silently), the consistency
+ * of the time grid and the ACL window, the tracking data (read, checked and splined here), and
+ * the caller's hard limits (lo_job_limits). Every error carries a JSON pointer into the job and a
+ * sentence that says what is allowed.
+ *
+ * Defaults are the paper's settings (Heinrich et al. 2020): the nine tracked signals of eq. 4
+ * (trunk_tx, trunk_ty, trunk_tilt; hip, knee and ankle of both legs), w_mus = 10 (eq. 5), the
+ * ACL term of eq. 10 with c = 1000 N over the first 50 ms after touchdown and w = 1 in
+ * minimize_acl (eq. 9), the grid t0 = -0.1 s .. t1 = 0.27 s with touchdown at 0, eq. 3c (initial
+ * hip position = data) on. The sigmas of eq. 4 are not printed in the paper: the defaults (5 deg
+ * for angles, the upper end of the measurement noise the paper reports, 2 cm for the trunk
+ * position) are estimates, and a job can change every one.
+ *
+ * Touchdown t_c: the job's acl.touchdown_s, in the data's time (default 0: the data put
+ * touchdown at t = 0). The result also reports the touchdown the solution shows (first node
+ * where the total snow normal force exceeds 0.1 BW, result.c), so a user can check the two agree.
+ */
+#include "job.h"
+
+#include <ctype.h>
+#include <math.h>
+#include <stddef.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "ocp.h"
+
+#define LO_PI 3.14159265358979323846
+
+const int lo_job_body_coords[LO_JOB_NBODY] = {LO_Q_TRUNK_TX, LO_Q_TRUNK_TY, LO_Q_TRUNK_TILT,
+                                              LO_Q_HIP_R,    LO_Q_KNEE_R,   LO_Q_ANKLE_R,
+                                              LO_Q_HIP_L,    LO_Q_KNEE_L,   LO_Q_ANKLE_L};
+
+void lo_job_limits_default(lo_job_limits *lim)
+{
+    lim->max_nodes = 400;
+    lim->max_iter = 10000;
+    lim->max_wall_s = 4 * 3600.0;
+    lim->max_samples = 100000;
+    lim->max_sweep = 32;
+    lim->max_content_bytes = 16L << 20;
+}
+
+#define OFF(f) offsetof(lo_job_settings, f)
+static const lo_setting_info settings[] = {
+    {"weights", "tracking", LO_SET_DOUBLE, OFF(w_tracking), 1.0, 0, 1e6, NULL, "",
+     "weight of the tracking term J1 (paper eq. 4)"},
+    {"weights", "effort", LO_SET_DOUBLE, OFF(w_effort), 10.0, 0, 1e6, NULL, "",
+     "w_mus, weight of the effort term J2 = w_mus/(16 T) sum integral a^2 dt (eq. 5)"},
+    {"weights", "acl", LO_SET_DOUBLE, OFF(w_acl), 1.0, 0, 1e6, NULL, "",
+     "w, weight of the ACL term J_acl (eq. 9); 0 in track, 1 by default in minimize_acl and "
+     "study"},
+    {"weights", "regularization", LO_SET_DOUBLE, OFF(w_reg), 1e-4, 0, 1e6, NULL, "",
+     "weight of w/(16 (N-1)) sum (u_i - u_{i-1})^2, smoothing the excitations (not in the "
+     "paper; keeps the problem well posed where activations do not depend on excitations)"},
+    {"acl", "c", LO_SET_DOUBLE, OFF(acl_c), 1000.0, 1.0, 1e6, NULL, "N",
+     "normalising force c of eq. 10"},
+    {"acl", "window_s", LO_SET_DOUBLE, OFF(acl_window_s), 0.05, 1e-3, 1.0, NULL, "s",
+     "length Delta t of the ACL window after touchdown (eq. 10)"},
+    {"acl", "touchdown_s", LO_SET_DOUBLE, OFF(touchdown_s), 0.0, -10.0, 10.0, NULL, "s",
+     "time of initial ground contact t_c in the data's time (the data put it at 0)"},
+    {"constraints", "initial_hip", LO_SET_BOOL, OFF(initial_hip), 1, 0, 1, NULL, "",
+     "eq. 3c: the hip (trunk_tx, trunk_ty) at the first node equals the data"},
+    {"grid", "t0", LO_SET_DOUBLE, OFF(t0), -0.1, -10.0, 10.0, NULL, "s", "first node time"},
+    {"grid", "t1", LO_SET_DOUBLE, OFF(t1), 0.27, -10.0, 10.0, NULL, "s", "last node time"},
+    {"grid", "nodes", LO_SET_INT, OFF(nodes), 60, 3, LO_OCP_MAX_NODES, NULL, "",
+     "number of collocation nodes (the daemon's limit applies)"},
+    {"grid", "scheme", LO_SET_ENUM, OFF(scheme), 0, 0, 1, "backward_euler|midpoint", "",
+     "collocation scheme"},
+    {"grid", "touchdown_refine", LO_SET_DOUBLE, OFF(touchdown_refine), 1.0, 1.0, 100.0, NULL, "",
+     "node density factor in [t_c - 0.01 s, t_c + max(window, 0.1 s)] relative to the rest "
+     "(1: uniform grid)"},
+};
+#undef OFF
+static const int nsettings = (int)(sizeof settings / sizeof settings[0]);
+
+const lo_setting_info *lo_job_setting_table(int *count)
+{
+    if (count) *count = nsettings;
+    return settings;
+}
+
+double lo_job_default_sigma(int i)
+{
+    for (int k = 0; k < LO_JOB_NBODY; k++)
+        if (lo_job_body_coords[k] == i)
+            return (i == LO_Q_TRUNK_TX || i == LO_Q_TRUNK_TY) ? 0.02 : 5.0 * LO_PI / 180.0;
+    return 0.0;
+}
+
+static int process_ok(const char *p)
+{
+    return p && (!strcmp(p, "track") || !strcmp(p, "minimize_acl") || !strcmp(p, "study") ||
+                 !strcmp(p, "sweep") || !strcmp(p, "selftest"));
+}
+
+/* ---------------------------------------------------------------------------------- helpers */
+
+static const char *ptr(char *buf, const char *a, const char *b, const char *c)
+{
+    snprintf(buf, LO_ERROR_POINTER_MAX, "/inputs%s%s%s%s%s", a ? "/" : "", a ? a : "", b ? "/" : "",
+             b ? b : "", c ? c : "");
+    return buf;
+}
+
+static void join_list(char *out, size_t size, const char *const *names, int n)
+{
+    out[0] = 0;
+    for (int k = 0; k < n; k++) {
+        strncat(out, k ? ", " : "", size - strlen(out) - 1);
+        strncat(out, names[k], size - strlen(out) - 1);
+    }
+}
+
+static int unknown_member(const json_t *obj, const char *const *allowed, int nallowed,
+                          const char *pointer, const char *what, lo_error *err)
+{
+    const char *key;
+    const json_t *v;
+    json_object_foreach((json_t *)obj, key, v)
+    {
+        int ok = 0;
+        for (int k = 0; k < nallowed && !ok; k++)
+            ok = !strcmp(key, allowed[k]);
+        if (!ok) {
+            char list[400], p[LO_ERROR_POINTER_MAX];
+            join_list(list, sizeof list, allowed, nallowed);
+            snprintf(p, sizeof p, "%s/%s", pointer, key);
+            return lo_error_set(err, LO_EINVAL, p, "unknown member '%.60s' of %s; allowed: %s", key,
+                                what, list);
+        }
+    }
+    return 0;
+}
+
+static int job_id_ok(const char *s)
+{
+    size_t n = s ? strlen(s) : 0;
+    if (n == 0 || n >= LO_JOB_ID_MAX) return 0;
+    for (size_t k = 0; k < n; k++)
+        if (!isalnum((unsigned char)s[k]) && s[k] != '-' && s[k] != '_') return 0;
+    return 1;
+}
+
+static int choice_index(const char *choices, const char *s)
+{
+    int idx = 0;
+    size_t n = strlen(s);
+    for (const char *c = choices; *c; idx++) {
+        const char *bar = strchr(c, '|');
+        size_t len = bar ? (size_t)(bar - c) : strlen(c);
+        if (len == n && !strncmp(c, s, n)) return idx;
+        if (!bar) break;
+        c = bar + 1;
+    }
+    return -1;
+}
+
+/* The effective maximum of a setting under the caller's limits. */
+static double setting_max(const lo_setting_info *si, const lo_job_limits *lim)
+{
+    if (!strcmp(si->name, "nodes") && lim->max_nodes < si->max) return lim->max_nodes;
+    return si->max;
+}
+
+/* ----------------------------------------------------------------------- the settings groups */
+
+static int parse_group(const json_t *inputs, const char *group, lo_job_settings *s,
+                       const lo_job_limits *lim, lo_error *err)
+{
+    const json_t *obj = json_object_get(inputs, group);
+    char p[LO_ERROR_POINTER_MAX];
+    if (!obj) return 0;
+    if (!json_is_object(obj))
+        return lo_error_set(err, LO_EINVAL, ptr(p, group, NULL, NULL), "'%s' must be an object",
+                            group);
+    const char *names[16];
+    int n = 0;
+    for (int k = 0; k < nsettings; k++)
+        if (!strcmp(settings[k].group, group)) names[n++] = settings[k].name;
+    if (!strcmp(group, "constraints")) names[n++] = "initial_posture";
+    int rc = unknown_member(obj, names, n, ptr(p, group, NULL, NULL), group, err);
+    if (rc) return rc;
+    for (int k = 0; k < nsettings; k++) {
+        const lo_setting_info *si = &settings[k];
+        if (strcmp(si->group, group)) continue;
+        const json_t *v = json_object_get(obj, si->name);
+        if (!v) continue;
+        ptr(p, group, si->name, NULL);
+        char *field = (char *)s + si->offset;
+        double mx = setting_max(si, lim);
+        switch (si->type) {
+        case LO_SET_BOOL:
+            if (!json_is_boolean(v))
+                return lo_error_set(err, LO_EINVAL, p, "'%s' must be true or false (%s)", si->name,
+                                    si->doc);
+            *(int *)field = json_is_true(v);
+            break;
+        case LO_SET_ENUM: {
+            const char *str = json_string_value(v);
+            int idx = str ? choice_index(si->choices, str) : -1;
+            if (idx < 0)
+                return lo_error_set(err, LO_EINVAL, p, "'%s' must be one of %s", si->name,
+                                    si->choices);
+            *(int *)field = idx;
+            break;
+        }
+        case LO_SET_INT:
+            if (!json_is_integer(v))
+                return lo_error_set(err, LO_EINVAL, p, "'%s' must be an integer in %g..%g (%s)",
+                                    si->name, si->min, mx, si->doc);
+            if (json_integer_value(v) < si->min || json_integer_value(v) > mx)
+                return lo_error_set(
+                    err, json_integer_value(v) > mx && mx < si->max ? LO_ELIMIT : LO_EINVAL, p,
+                    "'%s' = %lld is out of range: allowed %g..%g (%s)", si->name,
+                    (long long)json_integer_value(v), si->min, mx, si->doc);
+            *(int *)field = (int)json_integer_value(v);
+            break;
+        default: {
+            if (!json_is_number(v))
+                return lo_error_set(err, LO_EINVAL, p, "'%s' must be a number in %g..%g %s (%s)",
+                                    si->name, si->min, mx, si->unit, si->doc);
+            double d = json_number_value(v);
+            if (!(d >= si->min && d <= mx))
+                return lo_error_set(err, LO_EINVAL, p,
+                                    "'%s' = %g is out of range: allowed %g..%g %s (%s)", si->name,
+                                    d, si->min, mx, si->unit, si->doc);
+            *(double *)field = d;
+        }
+        }
+    }
+    return 0;
+}
+
+static int parse_solver(const json_t *inputs, lo_solver_options *o, const lo_job_limits *lim,
+                        lo_error *err)
+{
+    lo_solver_options_default(o);
+    if (o->max_wall_s > lim->max_wall_s) o->max_wall_s = lim->max_wall_s;
+    if (o->max_iter > lim->max_iter) o->max_iter = lim->max_iter;
+    const json_t *obj = json_object_get(inputs, "solver");
+    char p[LO_ERROR_POINTER_MAX];
+    if (!obj) return 0;
+    if (!json_is_object(obj))
+        return lo_error_set(err, LO_EINVAL, ptr(p, "solver", NULL, NULL),
+                            "'solver' must be an object of IPOPT options");
+    int n;
+    const lo_solver_option_info *tab = lo_solver_option_table(&n);
+    const char *names[64];
+    int nn = 0;
+    for (int k = 0; k < n && nn < 64; k++)
+        names[nn++] = tab[k].name;
+    int rc = unknown_member(obj, names, nn, ptr(p, "solver", NULL, NULL), "solver", err);
+    if (rc) return rc;
+    for (int k = 0; k < n; k++) {
+        const lo_solver_option_info *oi = &tab[k];
+        const json_t *v = json_object_get(obj, oi->name);
+        if (!v) continue;
+        ptr(p, "solver", oi->name, NULL);
+        char *field = (char *)o + oi->offset;
+        double mx = oi->max;
+        int limited = 0;
+        if (!strcmp(oi->name, "max_iter") && lim->max_iter < mx) mx = lim->max_iter, limited = 1;
+        if (!strcmp(oi->name, "max_wall_s") && lim->max_wall_s < mx)
+            mx = lim->max_wall_s, limited = 1;
+        if (oi->type == LO_OPT_STRING) {
+            const char *s = json_string_value(v);
+            if (!s || choice_index(oi->choices, s) < 0)
+                return lo_error_set(err, LO_EINVAL, p, "'%s' must be one of %s", oi->name,
+                                    oi->choices);
+            snprintf(field, LO_SOLVER_STR_MAX, "%s", s);
+        } else if (oi->type == LO_OPT_INT) {
+            if (!json_is_integer(v) || json_integer_value(v) < oi->min ||
+                json_integer_value(v) > mx)
+                return lo_error_set(
+                    err,
+                    json_is_integer(v) && limited && json_integer_value(v) > mx ? LO_ELIMIT
+                                                                                : LO_EINVAL,
+                    p, "'%s' must be an integer in %g..%g (%s)", oi->name, oi->min, mx, oi->doc);
+            *(int *)field = (int)json_integer_value(v);
+        } else {
+            double d = json_is_number(v) ? json_number_value(v) : NAN;
+            if (!(d >= oi->min && d <= mx))
+                return lo_error_set(err,
+                                    json_is_number(v) && limited && d > mx ? LO_ELIMIT : LO_EINVAL,
+                                    p, "'%s' must be a number in %g..%g %s (%s)", oi->name, oi->min,
+                                    mx, oi->unit ? oi->unit : "", oi->doc);
+            *(double *)field = d;
+        }
+    }
+    lo_error e2;
+    if (lo_solver_options_validate(o, &e2)) {
+        char p2[LO_ERROR_POINTER_MAX + 16];
+        snprintf(p2, sizeof p2, "/inputs/solver%s", e2.pointer);
+        return lo_error_set(err, LO_EINVAL, p2, "%s", e2.text);
+    }
+    return 0;
+}
+
+static int parse_sigma(const json_t *inputs, double *sigma, lo_error *err)
+{
+    for (int i = 0; i < LO_NQ; i++)
+        sigma[i] = lo_job_default_sigma(i);
+    const json_t *obj = json_object_get(inputs, "sigma");
+    char p[LO_ERROR_POINTER_MAX];
+    if (!obj) return 0;
+    if (!json_is_object(obj))
+        return lo_error_set(err, LO_EINVAL, ptr(p, "sigma", NULL, NULL),
+                            "'sigma' must be an object: {\"<coordinate>\": sigma (deg for angles, "
+                            "m for trunk_tx/ty) or null to stop tracking it}");
+    const char *key;
+    const json_t *v;
+    json_object_foreach((json_t *)obj, key, v)
+    {
+        ptr(p, "sigma", key, NULL);
+        int c = lo_coord_index(key);
+        if (c < 0)
+            return lo_error_set(err, LO_EINVAL, p,
+                                "'%.60s' is not a model coordinate; sigma is given per tracked "
+                                "coordinate (trunk_tx, trunk_ty, trunk_tilt, hip_flexion_r, "
+                                "knee_angle_r, ankle_angle_r, ..._l)",
+                                key);
+        if (json_is_null(v)) {
+            sigma[c] = 0;
+            continue;
+        }
+        double d = json_is_number(v) ? json_number_value(v) : NAN;
+        int ang = !strcmp(lo_coord_unit(c), "rad");
+        if (!(d > 0 && d <= (ang ? 180.0 : 10.0)))
+            return lo_error_set(err, LO_EINVAL, p,
+                                "sigma of '%s' must be a number > 0 and <= %s, or null to not "
+                                "track it",
+                                key, ang ? "180 deg" : "10 m");
+        sigma[c] = ang ? d * LO_PI / 180.0 : d;
+    }
+    int any = 0;
+    for (int i = 0; i < LO_NQ; i++)
+        any |= sigma[i] > 0;
+    if (!any)
+        return lo_error_set(err, LO_EINVAL, ptr(p, "sigma", NULL, NULL),
+                            "no signal is tracked: keep at least one sigma");
+    return 0;
+}
+
+/* {"job": id} | {"result": {...}} | {"q": [...]} | null */
+static int parse_source(const json_t *v, const char *pointer, int allow_q, int allow_result,
+                        int *kind, char *job, json_t **result, double *q, lo_error *err)
+{
+    char p[LO_ERROR_POINTER_MAX];
+    const char *what = allow_q ? "null, {\"job\": \"<jobID>\"} or {\"q\": [25 numbers]}"
+                               : "null, {\"job\": \"<jobID>\"} or {\"result\": {result document}}";
+    *kind = LO_SRC_NONE;
+    if (json_is_null(v)) return 0;
+    if (!json_is_object(v) || json_object_size(v) != 1)
+        return lo_error_set(err, LO_EINVAL, pointer, "must be %s", what);
+    const json_t *j = json_object_get(v, "job");
+    const json_t *r = json_object_get(v, "result");
+    const json_t *qa = json_object_get(v, "q");
+    if (j) {
+        snprintf(p, sizeof p, "%s/job", pointer);
+        if (!job_id_ok(json_string_value(j)))
+            return lo_error_set(err, LO_EINVAL, p, "a job id is 1..64 letters, digits, '-' or '_'");
+        snprintf(job, LO_JOB_ID_MAX, "%s", json_string_value(j));
+        *kind = LO_SRC_JOB;
+        return 0;
+    }
+    if (r && allow_result) {
+        snprintf(p, sizeof p, "%s/result", pointer);
+        if (!json_is_object(r) || !json_is_array(json_object_get(r, "time")))
+            return lo_error_set(err, LO_EINVAL, p,
+                                "must be a landopt result document (with \"time\" and "
+                                "\"series\", or \"stages\")");
+        *result = json_deep_copy(r);
+        *kind = LO_SRC_RESULT;
+        return 0;
+    }
+    if (qa && allow_q) {
+        snprintf(p, sizeof p, "%s/q", pointer);
+        if (!json_is_array(qa) || json_array_size(qa) != LO_NQ)
+            return lo_error_set(err, LO_EINVAL, p,
+                                "'q' must be an array of %d numbers: the generalised coordinates "
+                                "in model order and units (m, rad)",
+                                LO_NQ);
+        for (int i = 0; i < LO_NQ; i++) {
+            const json_t *e = json_array_get(qa, (size_t)i);
+            double d = json_is_number(e) ? json_number_value(e) : NAN;
+            if (!isfinite(d) || fabs(d) > 100.0) {
+                snprintf(p, sizeof p, "%s/q/%d", pointer, i);
+                return lo_error_set(err, LO_EINVAL, p,
+                                    "q[%d] (%s) must be a finite number within +-100 (m or rad)", i,
+                                    lo_coord_name(i));
+            }
+            q[i] = d;
+        }
+        *kind = LO_SRC_Q;
+        return 0;
+    }
+    const char *key = json_object_iter_key(json_object_iter((json_t *)v));
+    snprintf(p, sizeof p, "%s/%s", pointer, key);
+    return lo_error_set(err, LO_EINVAL, p, "unknown member '%.60s': must be %s", key, what);
+}
+
+/* A copy of the inputs for provenance: the tracking member is replaced by a description. */
+static json_t *options_copy(const json_t *inputs, const lo_job *job)
+{
+    json_t *o = json_deep_copy(inputs ? inputs : json_object());
+    if (!o) return NULL;
+    if (!inputs) {
+        json_decref(o);
+        o = json_object();
+    }
+    if (job->tracking)
+        json_object_set_new(
+            o, "tracking",
+            json_pack("{s:s,s:i}", "origin", job->tracking->origin, "samples", job->tracking->n));
+    json_t *ws = json_object_get(o, "warm_start");
+    if (ws && json_object_get(ws, "result"))
+        json_object_set_new(o, "warm_start", json_pack("{s:s}", "result", "(inline)"));
+    return o;
+}
+
+void lo_job_destroy(lo_job *job)
+{
+    if (!job) return;
+    lo_tracking_destroy(job->tracking);
+    json_decref(job->model);
+    json_decref(job->warm_result);
+    json_decref(job->options);
+    free(job);
+}
+
+const char *lo_job_process(const lo_job *job)
+{
+    return job->process;
+}
+
+const char *const *lo_job_references(const lo_job *job)
+{
+    return job->refs;
+}
+
+static int parse_inputs(lo_job *job, const json_t *inputs, const lo_job_limits *lim, lo_error *err);
+
+int lo_job_parse(const char *process_id, const json_t *doc, const lo_job_limits *lim, lo_job **out,
+                 lo_error *err)
+{
+    lo_job_limits dl;
+    if (!lim) {
+        lo_job_limits_default(&dl);
+        lim = &dl;
+    }
+    if (!json_is_object(doc))
+        return lo_error_set(err, LO_EINVAL, "",
+                            "a job is a JSON object: {\"process\": ..., \"inputs\": {...}}");
+    static const char *const top[] = {"process", "inputs", "outputs", "response", "subscriber"};
+    int rc = unknown_member(doc, top, 5, "", "the job", err);
+    if (rc) return rc;
+    const json_t *jp = json_object_get(doc, "process");
+    if (jp && !json_is_string(jp))
+        return lo_error_set(err, LO_EINVAL, "/process",
+                            "'process' must be one of track, minimize_acl, study, sweep, "
+                            "selftest");
+    const char *proc = process_id ? process_id : json_string_value(jp);
+    if (!proc)
+        return lo_error_set(err, LO_EINVAL, "/process",
+                            "the job names no process: add \"process\": one of track, "
+                            "minimize_acl, study, sweep, selftest");
+    if (!process_ok(proc))
+        return lo_error_set(err, process_id ? LO_ENOTFOUND : LO_EINVAL, "/process",
+                            "unknown process '%.40s': one of track, minimize_acl, study, sweep, "
+                            "selftest",
+                            proc);
+    if (process_id && jp && strcmp(json_string_value(jp), process_id))
+        return lo_error_set(err, LO_EINVAL, "/process",
+                            "the job says process '%.40s' but was posted to '%s'",
+                            json_string_value(jp), process_id);
+    const json_t *inputs = json_object_get(doc, "inputs");
+    if (inputs && !json_is_object(inputs))
+        return lo_error_set(err, LO_EINVAL, "/inputs", "'inputs' must be an object");
+    if (!inputs && strcmp(proc, "selftest"))
+        return lo_error_set(err, LO_EINVAL, "/inputs",
+                            "the job has no 'inputs' (use {} for every default)");
+    lo_job *job = calloc(1, sizeof *job);
+    if (!job) return lo_error_set(err, LO_ENOMEM, "", "out of memory");
+    snprintf(job->process, sizeof job->process, "%s", proc);
+    json_t *empty = json_object();
+    rc = parse_inputs(job, inputs ? inputs : empty, lim, err);
+    json_decref(empty);
+    if (!rc) {
+        job->options = options_copy(inputs, job);
+        int nr = 0;
+        if (job->warm_kind == LO_SRC_JOB) job->refs[nr++] = job->warm_job;
+        if (job->posture_kind == LO_SRC_JOB &&
+            !(job->warm_kind == LO_SRC_JOB && !strcmp(job->warm_job, job->posture_job)))
+            job->refs[nr++] = job->posture_job;
+        job->refs[nr] = NULL;
+    }
+    if (rc) {
+        lo_job_destroy(job);
+        return rc;
+    }
+    *out = job;
+    return 0;
+}
+
+static int parse_inputs(lo_job *job, const json_t *in, const lo_job_limits *lim, lo_error *err)
+{
+    char p[LO_ERROR_POINTER_MAX];
+    int rc;
+    const char *proc = job->process;
+    int selftest = !strcmp(proc, "selftest"), track = !strcmp(proc, "track");
+    int sweep = !strcmp(proc, "sweep"), study = !strcmp(proc, "study");
+    /* defaults from the table */
+    for (int k = 0; k < nsettings; k++) {
+        char *field = (char *)&job->s + settings[k].offset;
+        if (settings[k].type == LO_SET_DOUBLE)
+            *(double *)field = settings[k].def;
+        else
+            *(int *)field = (int)settings[k].def;
+    }
+    if (track) job->s.w_acl = 0.0;
+    if (job->s.nodes > lim->max_nodes) job->s.nodes = lim->max_nodes;
+
+    if (selftest) {
+        static const char *const allowed[] = {"solver"};
+        if ((rc = unknown_member(in, allowed, 1, "/inputs", "a selftest job's inputs", err)))
+            return rc;
+        return parse_solver(in, &job->solver, lim, err);
+    }
+    static const char *const allowed[] = {"model",      "tracking",    "sigma", "weights",
+                                          "acl",        "constraints", "grid",  "solver",
+                                          "warm_start", "sweep"};
+    if ((rc = unknown_member(in, allowed, sweep ? 10 : 9, "/inputs",
+                             sweep ? "a sweep job's inputs" : "a job's inputs", err)))
+        return rc;
+    if (!sweep && json_object_get(in, "sweep"))
+        return lo_error_set(err, LO_EINVAL, "/inputs/sweep", "'sweep' belongs to sweep jobs only");
+    static const char *const groups[] = {"weights", "acl", "constraints", "grid"};
+    for (int g = 0; g < 4; g++)
+        if ((rc = parse_group(in, groups[g], &job->s, lim, err))) return rc;
+    if (track && job->s.w_acl != 0.0)
+        return lo_error_set(err, LO_EINVAL, "/inputs/weights/acl",
+                            "track is the baseline (J1 + J2) and has no ACL term: leave "
+                            "weights.acl at 0 or use minimize_acl");
+    if ((rc = parse_solver(in, &job->solver, lim, err))) return rc;
+    if ((rc = parse_sigma(in, job->sigma, err))) return rc;
+
+    /* model overrides: kept as given; checked when the job is run on the loaded base model */
+    const json_t *model = json_object_get(in, "model");
+    if (model && !json_is_object(model))
+        return lo_error_set(err, LO_EINVAL, "/inputs/model",
+                            "'model' must be an object of model-file overrides (see `landopt "
+                            "model describe`)");
+    if (model && json_object_size(model)) job->model = json_deep_copy(model);
+    if (job->model && (rc = lo_runner_check_model(job->model, "/inputs/model", err))) return rc;
+
+    /* grid and window consistency */
+    const lo_job_settings *s = &job->s;
+    if (!(s->t0 < s->t1))
+        return lo_error_set(err, LO_EINVAL, "/inputs/grid/t1",
+                            "the grid must end after it starts: t1 (%g s) must exceed t0 (%g s)",
+                            s->t1, s->t0);
+    if (!(s->touchdown_s > s->t0 && s->touchdown_s < s->t1))
+        return lo_error_set(err, LO_EINVAL, "/inputs/acl/touchdown_s",
+                            "touchdown (%g s) must lie inside the grid: t0 (%g s) < touchdown < "
+                            "t1 (%g s)",
+                            s->touchdown_s, s->t0, s->t1);
+    if (s->touchdown_s + s->acl_window_s > s->t1 + 1e-12)
+        return lo_error_set(err, LO_EINVAL, "/inputs/acl/window_s",
+                            "the ACL window ends at %g s, after the grid's end t1 = %g s: "
+                            "shorten window_s or extend the grid",
+                            s->touchdown_s + s->acl_window_s, s->t1);
+    double hmin = (s->t1 - s->t0) / (s->nodes - 1) / s->touchdown_refine;
+    if (hmin < 1e-5)
+        return lo_error_set(err, LO_EINVAL, "/inputs/grid/nodes",
+                            "the grid would have steps of %.3g s; steps under 10 us are not "
+                            "meaningful: use fewer nodes or a smaller touchdown_refine",
+                            hmin);
+
+    /* warm start and initial posture */
+    const json_t *ws = json_object_get(in, "warm_start");
+    if (ws && (rc = parse_source(ws, "/inputs/warm_start", 0, 1, &job->warm_kind, job->warm_job,
+                                 &job->warm_result, NULL, err)))
+        return rc;
+    const json_t *cons = json_object_get(in, "constraints");
+    const json_t *ip = cons ? json_object_get(cons, "initial_posture") : NULL;
+    if (ip) {
+        if ((rc = parse_source(ip, "/inputs/constraints/initial_posture", 1, 0, &job->posture_kind,
+                               job->posture_job, NULL, job->posture_q, err)))
+            return rc;
+    } else if (job->warm_kind != LO_SRC_NONE && !strcmp(proc, "minimize_acl")) {
+        job->posture_kind = LO_SRC_WARM; /* the paper: posture of the baseline it starts from */
+    }
+
+    /* stages */
+    if (study) {
+        job->nsweep = 2;
+        job->sweep[0] = 0.0;
+        job->sweep[1] = s->w_acl;
+        if (s->w_acl <= 0)
+            return lo_error_set(err, LO_EINVAL, "/inputs/weights/acl",
+                                "a study compares the baseline with an ACL-minimising solve: "
+                                "weights.acl must be > 0");
+    } else if (sweep) {
+        const json_t *sw = json_object_get(in, "sweep");
+        const json_t *w = sw ? json_object_get(sw, "weights") : NULL;
+        if (!json_is_object(sw))
+            return lo_error_set(err, LO_EINVAL, "/inputs/sweep",
+                                "a sweep needs \"sweep\": {\"weights\": [w1, w2, ...]}");
+        static const char *const swk[] = {"weights"};
+        if ((rc = unknown_member(sw, swk, 1, "/inputs/sweep", "sweep", err))) return rc;
+        if (!json_is_array(w) || json_array_size(w) < 1)
+            return lo_error_set(err, LO_EINVAL, "/inputs/sweep/weights",
+                                "'weights' must be a non-empty array of ACL weights >= 0");
+        int nmax = lim->max_sweep < LO_JOB_MAX_SWEEP ? lim->max_sweep : LO_JOB_MAX_SWEEP;
+        if ((int)json_array_size(w) > nmax)
+            return lo_error_set(err, LO_ELIMIT, "/inputs/sweep/weights",
+                                "%zu weights exceed the limit of %d per sweep", json_array_size(w),
+                                nmax);
+        job->nsweep = (int)json_array_size(w);
+        for (int k = 0; k < job->nsweep; k++) {
+            const json_t *e = json_array_get(w, (size_t)k);
+            double d = json_is_number(e) ? json_number_value(e) : NAN;
+            if (!(d >= 0 && d <= 1e6)) {
+                snprintf(p, sizeof p, "/inputs/sweep/weights/%d", k);
+                return lo_error_set(err, LO_EINVAL, p, "each weight must be a number in 0..1e6");
+            }
+            job->sweep[k] = d;
+        }
+    } else {
+        job->nsweep = 1;
+        job->sweep[0] = s->w_acl;
+    }
+
+    /* tracking data */
+    const json_t *tr = json_object_get(in, "tracking");
+    json_t *def = NULL;
+    if (!tr) tr = def = json_pack("{s:s}", "reference", "reference_landing");
+    rc = lo_tracking_from_json(tr, "/inputs/tracking", lim->max_samples, lim->max_content_bytes,
+                               &job->tracking, err);
+    json_decref(def);
+    if (rc) return rc;
+    int need[LO_NQ], nneed = 0;
+    for (int k = 0; k < LO_JOB_NBODY; k++)
+        need[nneed++] = lo_job_body_coords[k];
+    for (int i = 0; i < LO_NQ; i++)
+        if (job->sigma[i] > 0 && i >= LO_Q_SKI_R_J1) need[nneed++] = i;
+    if ((rc = lo_tracking_check(job->tracking, need, nneed, s->t0, s->t1, "/inputs/tracking", err)))
+        return rc;
+    return 0;
+}
+
+/* ------------------------------------------------------------------ the process descriptions */
+
+typedef struct process_info {
+    const char *id, *title, *description;
+} process_info;
+
+static const process_info processes[] = {
+    {"track", "Baseline landing (tracking + effort)",
+     "The baseline of Heinrich et al. 2020 (section 2.2): muscle excitations and motion that track "
+     "the measured landing (J1, eq. 4) with the least squared activation (J2, eq. 5), subject to "
+     "the skier's dynamics, 0 <= u <= 1 and the initial hip position of the data (eq. 3c)."},
+    {"minimize_acl", "Landing that minimises ACL forces",
+     "J1 + J2 + w J_acl (eqs. 9-10): the ACL forces of both knees in the first 50 ms after "
+     "touchdown are added to the baseline's objective. With a warm start from a baseline's "
+     "result, the initial posture is held to that result's first node (section 2.4)."},
+    {"study", "The paper's study: baseline, then ACL-minimising",
+     "Two solves: track, then minimize_acl warm-started from the baseline and holding its "
+     "initial posture. The result has both stages and a comparison."},
+    {"sweep", "Parameter study over the ACL weight w",
+     "One minimize_acl solve per weight in sweep.weights, each warm-started from its neighbour "
+     "and holding the first stage's initial posture (the paper's parameter study)."},
+    {"selftest", "Solver self-test",
+     "A small real IPOPT solve of a known test problem (seconds): checks that the solver, the "
+     "linear algebra and the worker machinery run on this host."},
+};
+static const int nprocesses = (int)(sizeof processes / sizeof processes[0]);
+
+static json_t *process_summary(const process_info *pi)
+{
+    char href[64];
+    snprintf(href, sizeof href, "/processes/%s", pi->id);
+    return json_pack("{s:s,s:s,s:s,s:s,s:[s],s:[s],s:[{s:s,s:s,s:s}]}", "id", pi->id, "title",
+                     pi->title, "description", pi->description, "version", lo_version(),
+                     "jobControlOptions", "async-execute", "outputTransmission", "value", "links",
+                     "href", href, "rel", "self", "type", "application/json");
+}
+
+json_t *lo_process_list_json(void)
+{
+    json_t *arr = json_array();
+    for (int k = 0; k < nprocesses; k++)
+        json_array_append_new(arr, process_summary(&processes[k]));
+    return json_pack("{s:o,s:[{s:s,s:s}]}", "processes", arr, "links", "href", "/processes", "rel",
+                     "self");
+}
+
+static json_t *setting_schema(const lo_setting_info *si, double def, const lo_job_limits *lim)
+{
+    json_t *s = json_object();
+    switch (si->type) {
+    case LO_SET_BOOL:
+        json_object_set_new(s, "type", json_string("boolean"));
+        json_object_set_new(s, "default", json_boolean(def != 0));
+        break;
+    case LO_SET_ENUM: {
+        json_object_set_new(s, "type", json_string("string"));
+        json_t *e = json_array();
+        char buf[128];
+        snprintf(buf, sizeof buf, "%s", si->choices);
+        char *save = NULL;
+        for (char *t = strtok_r(buf, "|", &save); t; t = strtok_r(NULL, "|", &save))
+            json_array_append_new(e, json_string(t));
+        json_object_set_new(s, "default", json_incref(json_array_get(e, (size_t)def)));
+        json_object_set_new(s, "enum", e);
+        break;
+    }
+    default:
+        json_object_set_new(s, "type", json_string(si->type == LO_SET_INT ? "integer" : "number"));
+        json_object_set_new(
+            s, "default", si->type == LO_SET_INT ? json_integer((json_int_t)def) : json_real(def));
+        json_object_set_new(s, "minimum", json_real(si->min));
+        json_object_set_new(s, "maximum", json_real(setting_max(si, lim)));
+    }
+    json_object_set_new(s, "description", json_string(si->doc));
+    if (si->unit && *si->unit) json_object_set_new(s, "x-unit", json_string(si->unit));
+    return s;
+}
+
+static json_t *object_input(const char *title, const char *description, json_t *properties)
+{
+    json_t *schema = json_pack("{s:s,s:b}", "type", "object", "additionalProperties", 0);
+    if (properties) json_object_set_new(schema, "properties", properties);
+    return json_pack("{s:s,s:s,s:o,s:i,s:i}", "title", title, "description", description, "schema",
+                     schema, "minOccurs", 0, "maxOccurs", 1);
+}
+
+json_t *lo_process_describe_json(const char *process_id)
+{
+    const process_info *pi = NULL;
+    for (int k = 0; k < nprocesses; k++)
+        if (process_id && !strcmp(processes[k].id, process_id)) pi = &processes[k];
+    if (!pi) return NULL;
+    lo_job_limits lim;
+    lo_job_limits_default(&lim);
+    json_t *d = process_summary(pi);
+    json_t *in = json_object();
+    int selftest = !strcmp(pi->id, "selftest");
+    if (!selftest) {
+        json_object_set_new(
+            in, "model",
+            object_input("Model overrides",
+                         "Any subset of the model file (`landopt model describe`, "
+                         "GET /model): applied on top of the daemon's loaded model.",
+                         NULL));
+        json_object_set_new(json_object_get(json_object_get(in, "model"), "schema"),
+                            "additionalProperties", json_true());
+        json_object_set_new(
+            in, "tracking",
+            json_pack("{s:s,s:s,s:{s:[{s:s,s:{s:{s:s}}},{s:s,s:{s:{s:s,s:[s,s,s]},s:{s:s}}},"
+                      "{s:s,s:{s:{s:s},s:{s:s},s:{s:s,s:[s,s]}}}]},s:i,s:i,s:{s:s}}",
+                      "title", "Tracking data", "description",
+                      "The measured motion, signals named as model coordinates (angles in deg "
+                      "unless said otherwise, positions in m, time in s, touchdown at 0): a "
+                      "bundled data set, a CSV/.mot/JSON file's text, or inline arrays. Resampled "
+                      "to the grid by a natural cubic spline (or \"interpolation\": \"linear\").",
+                      "schema", "oneOf", "type", "object", "properties", "reference", "type",
+                      "string", "type", "object", "properties", "format", "type", "string", "enum",
+                      "csv", "mot", "json", "content", "type", "string", "type", "object",
+                      "properties", "time", "type", "array", "signals", "type", "object",
+                      "angle_unit", "type", "string", "enum", "deg", "rad", "minOccurs", 0,
+                      "maxOccurs", 1, "default", "reference", "reference_landing"));
+        json_t *sig = json_object();
+        for (int k = 0; k < LO_JOB_NBODY; k++) {
+            int i = lo_job_body_coords[k];
+            int ang = !strcmp(lo_coord_unit(i), "rad");
+            json_object_set_new(
+                sig, lo_coord_name(i),
+                json_pack("{s:[s,s],s:f,s:f,s:s}", "type", "number", "null", "default",
+                          ang ? lo_job_default_sigma(i) * 180.0 / LO_PI : lo_job_default_sigma(i),
+                          "exclusiveMinimum", 0.0, "x-unit", ang ? "deg" : "m"));
+        }
+        json_object_set_new(in, "sigma",
+                            object_input("Tracking sigmas",
+                                         "sigma_i of eq. 4 per tracked coordinate (deg for angles, "
+                                         "m for trunk_tx/ty); null stops tracking a signal; any "
+                                         "coordinate of the data may be added. Defaults are "
+                                         "estimates.",
+                                         sig));
+        static const char *const groups[] = {"weights", "acl", "constraints", "grid"};
+        static const char *const titles[] = {"Objective weights", "ACL term (eq. 10)",
+                                             "Constraints", "Time grid"};
+        for (int g = 0; g < 4; g++) {
+            json_t *props = json_object();
+            for (int k = 0; k < nsettings; k++) {
+                if (strcmp(settings[k].group, groups[g])) continue;
+                double def = settings[k].def;
+                if (!strcmp(settings[k].name, "acl") && !strcmp(pi->id, "track")) def = 0;
+                json_object_set_new(props, settings[k].name,
+                                    setting_schema(&settings[k], def, &lim));
+            }
+            if (g == 2)
+                json_object_set_new(
+                    props, "initial_posture",
+                    json_pack("{s:[s,s],s:s,s:n}", "type", "object", "null", "description",
+                              "null | {\"job\": id}: that result's first-node q | {\"q\": [25 "
+                              "numbers, m and rad]}; minimize_acl with a warm start defaults to "
+                              "the warm start's result",
+                              "default"));
+            json_object_set_new(in, groups[g], object_input(titles[g], titles[g], props));
+        }
+        json_object_set_new(
+            in, "warm_start",
+            json_pack("{s:s,s:s,s:{s:[s,s]},s:i,s:i}", "title", "Warm start", "description",
+                      "null | {\"job\": id} | {\"result\": result document}: the initial guess "
+                      "is that solution interpolated onto this grid",
+                      "schema", "type", "object", "null", "minOccurs", 0, "maxOccurs", 1));
+        if (!strcmp(pi->id, "sweep"))
+            json_object_set_new(
+                in, "sweep",
+                json_pack("{s:s,s:s,s:{s:s,s:{s:{s:s,s:{s:s,s:f},s:i,s:i}},s:[s]},s:i}", "title",
+                          "ACL weights", "description",
+                          "the weights w of the stages, solved in this order", "schema", "type",
+                          "object", "properties", "weights", "type", "array", "items", "type",
+                          "number", "minimum", 0.0, "minItems", 1, "maxItems", lim.max_sweep,
+                          "required", "weights", "minOccurs", 1));
+    }
+    int n;
+    const lo_solver_option_info *tab = lo_solver_option_table(&n);
+    json_t *sp = json_object();
+    for (int k = 0; k < n; k++) {
+        const lo_solver_option_info *oi = &tab[k];
+        json_t *s;
+        if (oi->type == LO_OPT_STRING) {
+            s = json_pack("{s:s,s:s}", "type", "string", "default", oi->str_def);
+            json_t *e = json_array();
+            char buf[256];
+            snprintf(buf, sizeof buf, "%s", oi->choices ? oi->choices : "");
+            char *save = NULL;
+            for (char *t = strtok_r(buf, "|", &save); t; t = strtok_r(NULL, "|", &save))
+                json_array_append_new(e, json_string(t));
+            json_object_set_new(s, "enum", e);
+        } else {
+            double mx = oi->max;
+            if (!strcmp(oi->name, "max_iter") && lim.max_iter < mx) mx = lim.max_iter;
+            if (!strcmp(oi->name, "max_wall_s") && lim.max_wall_s < mx) mx = lim.max_wall_s;
+            s = json_pack("{s:s,s:o,s:f,s:f}", "type",
+                          oi->type == LO_OPT_INT ? "integer" : "number", "default",
+                          oi->type == LO_OPT_INT ? json_integer((json_int_t)oi->def)
+                                                 : json_real(oi->def),
+                          "minimum", oi->min, "maximum", mx);
+        }
+        if (oi->doc) json_object_set_new(s, "description", json_string(oi->doc));
+        if (oi->unit && *oi->unit) json_object_set_new(s, "x-unit", json_string(oi->unit));
+        json_object_set_new(sp, oi->name, s);
+    }
+    json_object_set_new(
+        in, "solver",
+        object_input("Solver options", "IPOPT options (the daemon's limits apply)", sp));
+    json_object_set_new(d, "inputs", in);
+    json_object_set_new(
+        d, "outputs",
+        json_pack("{s:{s:s,s:s,s:{s:s,s:s},s:[s,s,s]}}", "result", "title", "Result document",
+                  "description",
+                  "landopt-result/1 (api/FORMATS.md): series per node, summary, objective terms, "
+                  "solver statistics, diagnosis, verification, provenance; also as CSV or "
+                  "OpenSim .sto (?format=csv|sto)",
+                  "schema", "type", "object", "contentMediaType", "application/json", "formats",
+                  "json", "csv", "sto"));
+    return d;
+}

@@ -1,0 +1,98 @@
+/*
+ * job.h: the parsed, validated job behind runner.h's opaque lo_job (api/FORMATS.md, "Job"),
+ * shared by job.c (parsing and validation) and runner.c (running it). Not for callers outside
+ * api/: they use runner.h.
+ *
+ * Every number here has been range-checked against the settings table of job.c and the caller's
+ * lo_job_limits; the tracking data have been read, checked and splined; the references to other
+ * jobs (warm start, initial posture) are names to be resolved at run time through the hooks.
+ * Units: SI (s, m, rad, N); sigma is stored in the coordinate's unit (rad or m), the job gives
+ * degrees for angles.
+ */
+#ifndef LO_JOB_H
+#define LO_JOB_H
+
+#include <jansson.h>
+
+#include "ipopt_adapter.h"
+#include "model.h"
+#include "runner.h"
+#include "tracking.h"
+
+#define LO_JOB_ID_MAX    65  /* bytes of a referenced job id incl. NUL */
+#define LO_JOB_MAX_SWEEP 256 /* absolute cap on sweep weights (the limit in lo_job_limits rules)   \
+                              */
+#define LO_JOB_NBODY 9       /* the body coordinates: trunk x, y, tilt, hip/knee/ankle r, l */
+
+/* Where a warm start or an initial posture comes from. */
+enum lo_job_source {
+    LO_SRC_NONE = 0, /* none */
+    LO_SRC_JOB,      /* {"job": "<id>"}: an earlier job's result, through hooks->resolve_result */
+    LO_SRC_RESULT,   /* {"result": {...}}: a result document inlined in the job */
+    LO_SRC_Q,        /* {"q": [25]}: a posture given in numbers (initial posture only) */
+    LO_SRC_WARM      /* the warm start's result (initial posture's default when a warm start is
+                        given), or for later stages of a study/sweep the first stage's result */
+};
+
+/* The flat settings of a job: one field per row of the table in job.c. */
+typedef struct lo_job_settings {
+    double w_tracking;       /* weight of J1 (eq. 4) [-] */
+    double w_effort;         /* w_mus of J2 (eq. 5) [-] */
+    double w_acl;            /* w of J_acl (eq. 9) [-] */
+    double w_reg;            /* weight of the excitation-smoothness regularisation [-] */
+    double acl_c;            /* c of eq. 10 [N] */
+    double acl_window_s;     /* Delta t of eq. 10 [s] */
+    double touchdown_s;      /* t_c of eq. 10, in the data's time [s] */
+    int initial_hip;         /* eq. 3c on (1) or off (0) */
+    double t0, t1;           /* grid ends [s] */
+    int nodes;               /* grid nodes [-] */
+    int scheme;              /* enum lo_ocp_scheme */
+    double touchdown_refine; /* node density factor around touchdown [-], 1 = uniform */
+} lo_job_settings;
+
+struct lo_job {
+    char process[16]; /* track | minimize_acl | study | sweep | selftest */
+    lo_job_settings s;
+    lo_solver_options solver; /* IPOPT options (ipopt_adapter.h), validated */
+    json_t *model;            /* model-file overrides (new reference) or NULL */
+    lo_tracking *tracking;    /* owned; NULL for selftest */
+    double sigma[LO_NQ];      /* per coordinate, in its unit (rad, m); 0: not tracked */
+    int warm_kind;            /* enum lo_job_source: NONE, JOB or RESULT */
+    char warm_job[LO_JOB_ID_MAX];
+    json_t *warm_result; /* LO_SRC_RESULT: new reference */
+    int posture_kind;    /* enum lo_job_source: NONE, JOB, Q or WARM */
+    char posture_job[LO_JOB_ID_MAX];
+    double posture_q[LO_NQ]; /* LO_SRC_Q [m, rad] */
+    int nsweep;              /* weights of the stages: sweep's list; study: 0 and w_acl */
+    double sweep[LO_JOB_MAX_SWEEP];
+    const char *refs[3]; /* NULL-terminated, pointing into warm_job / posture_job */
+    json_t *options;     /* the job's inputs without bulky data, for provenance (new) */
+};
+
+/* One row of the settings table: drives parsing, range checks and the process descriptions. */
+enum lo_setting_type { LO_SET_DOUBLE, LO_SET_INT, LO_SET_BOOL, LO_SET_ENUM };
+typedef struct lo_setting_info {
+    const char *group; /* member of "inputs": "weights", "acl", "constraints", "grid" */
+    const char *name;  /* member of the group */
+    int type;          /* enum lo_setting_type */
+    size_t offset;     /* offsetof(lo_job_settings, field) */
+    double def, min, max;
+    const char *choices; /* LO_SET_ENUM: allowed strings separated by '|', stored as index */
+    const char *unit;
+    const char *doc;
+} lo_setting_info;
+
+/* The table (static) and its length. */
+const lo_setting_info *lo_job_setting_table(int *count);
+
+/* The default sigma of coordinate i in its unit (rad or m), 0 if not tracked by default. */
+double lo_job_default_sigma(int i);
+
+/* Checks model-file overrides against the base model loaded by lo_runner_init (runner.c): they
+ * must apply and give valid parameters. pointer: where they sit in the job. */
+int lo_runner_check_model(const json_t *overrides, const char *pointer, lo_error *err);
+
+/* The nine body coordinates, in the paper's order. */
+extern const int lo_job_body_coords[LO_JOB_NBODY];
+
+#endif

@@ -1,0 +1,482 @@
+/*
+ * result.c: summary, trajectory read-back and writers of the result document (result.h,
+ * api/FORMATS.md). Works on the JSON alone: no model, no solver, so the daemon can convert a
+ * stored result to CSV or .sto on request.
+ *
+ * Summary conventions (Heinrich et al. 2020, section 2.5): the peak ACL force per knee and its
+ * time (node values, in body weights), the peak total snow normal force (the paper's "peak
+ * normal ground reaction force", BW) and its time, and at the time of the right knee's peak ACL
+ * force the trunk lean to the vertical, hip and knee flexion and ankle dorsiflexion of both legs
+ * (deg) and the joint moments in the paper's signs (hip extension, knee extension, ankle
+ * plantarflexion positive; N m/kg). RMSD per tracked coordinate over the nodes.
+ */
+#include "result.h"
+
+#include <math.h>
+#include <stdarg.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "model.h"
+
+#define LO_PI 3.14159265358979323846
+
+int lo_result_format_parse(const char *name)
+{
+    if (!name) return -1;
+    if (!strcmp(name, "json")) return LO_FMT_JSON;
+    if (!strcmp(name, "csv")) return LO_FMT_CSV;
+    if (!strcmp(name, "sto")) return LO_FMT_STO;
+    return -1;
+}
+
+const char *lo_result_content_type(int format)
+{
+    switch (format) {
+    case LO_FMT_CSV:
+        return "text/csv";
+    case LO_FMT_STO:
+        return "text/plain";
+    default:
+        return "application/json";
+    }
+}
+
+/* --------------------------------------------------------------------------------- buffers */
+
+typedef struct buf {
+    char *p;
+    size_t len, cap;
+    int oom;
+} buf;
+
+static void bput(buf *b, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
+static void bput(buf *b, const char *fmt, ...)
+{
+    if (b->oom) return;
+    for (;;) {
+        va_list ap;
+        va_start(ap, fmt);
+        size_t room = b->cap - b->len;
+        int n = vsnprintf(b->p ? b->p + b->len : NULL, b->p ? room : 0, fmt, ap);
+        va_end(ap);
+        if (n < 0) {
+            b->oom = 1;
+            return;
+        }
+        if (b->p && (size_t)n < room) {
+            b->len += (size_t)n;
+            return;
+        }
+        size_t cap = b->cap ? b->cap : 4096;
+        while (cap < b->len + (size_t)n + 1)
+            cap *= 2;
+        char *q = realloc(b->p, cap);
+        if (!q) {
+            b->oom = 1;
+            return;
+        }
+        b->p = q;
+        b->cap = cap;
+    }
+}
+
+/* ------------------------------------------------------------------------- column gathering */
+
+typedef struct column {
+    char label[160];
+    const char *unit;
+    const json_t *values; /* array, n long */
+    double scale;         /* .sto: deg -> rad */
+} column;
+
+static int ends_with(const char *s, const char *suffix)
+{
+    size_t a = strlen(s), b = strlen(suffix);
+    return a >= b && !strcmp(s + a - b, suffix);
+}
+
+/* Appends the columns of one single-solve result (prefix "" or "<stage>:"). */
+static int gather(const json_t *res, const char *prefix, const char *pointer, int n, column **cols,
+                  int *ncol, int *cap, int sto, lo_error *err)
+{
+    const json_t *series = json_object_get(res, "series");
+    const json_t *units = json_object_get(res, "units");
+    char p[LO_ERROR_POINTER_MAX];
+    if (!json_is_object(series))
+        return lo_error_set(err, LO_EINVAL, pointer, "the result has no \"series\" object");
+    const char *name;
+    const json_t *arr;
+    json_object_foreach((json_t *)series, name, arr)
+    {
+        snprintf(p, sizeof p, "%s/series/%s", pointer, name);
+        if (!json_is_array(arr) || (int)json_array_size(arr) != n)
+            return lo_error_set(err, LO_EINVAL, p, "series '%s' must have one number per node (%d)",
+                                name, n);
+        if (*ncol == *cap) {
+            int nc = *cap ? 2 * *cap : 256;
+            column *c = realloc(*cols, (size_t)nc * sizeof *c);
+            if (!c) return lo_error_set(err, LO_ENOMEM, "", "out of memory");
+            *cols = c;
+            *cap = nc;
+        }
+        column *c = &(*cols)[(*ncol)++];
+        snprintf(c->label, sizeof c->label, "%s%s", prefix, name);
+        c->unit = json_string_value(json_object_get(units, name));
+        if (!c->unit) c->unit = "";
+        c->values = arr;
+        c->scale = 1.0;
+        if (sto && (ends_with(name, "_deg") || !strcmp(c->unit, "deg"))) c->scale = LO_PI / 180.0;
+    }
+    return 0;
+}
+
+int lo_result_emit(const json_t *result, int format, char **text, size_t *len, lo_error *err)
+{
+    *text = NULL;
+    *len = 0;
+    if (!json_is_object(result))
+        return lo_error_set(err, LO_EINVAL, "", "a result document is a JSON object");
+    if (format == LO_FMT_JSON) {
+        char *s = json_dumps(result, JSON_INDENT(1) | JSON_REAL_PRECISION(10));
+        if (!s) return lo_error_set(err, LO_ENOMEM, "", "out of memory");
+        *len = strlen(s);
+        *text = s;
+        return 0;
+    }
+    if (format != LO_FMT_CSV && format != LO_FMT_STO)
+        return lo_error_set(err, LO_EINVAL, "", "unknown format: json, csv or sto");
+    const json_t *stages = json_object_get(result, "stages");
+    const json_t *first = json_is_array(stages) ? json_array_get(stages, 0) : result;
+    const json_t *time = json_object_get(first, "time");
+    if (!json_is_array(time) || json_array_size(time) < 1)
+        return lo_error_set(err, LO_EINVAL, json_is_array(stages) ? "/stages/0/time" : "/time",
+                            "the result has no \"time\" array (it may be a failed job)");
+    int n = (int)json_array_size(time);
+    column *cols = NULL;
+    int ncol = 0, cap = 0, rc = 0;
+    if (json_is_array(stages)) {
+        for (size_t s = 0; s < json_array_size(stages) && !rc; s++) {
+            const json_t *st = json_array_get(stages, s);
+            char prefix[64], pointer[64];
+            const char *nm = json_string_value(json_object_get(st, "name"));
+            snprintf(prefix, sizeof prefix, "%s:", nm ? nm : "stage");
+            snprintf(pointer, sizeof pointer, "/stages/%zu", s);
+            const json_t *t2 = json_object_get(st, "time");
+            if (!json_is_array(t2) || (int)json_array_size(t2) != n)
+                rc = lo_error_set(err, LO_EINVAL, pointer,
+                                  "the stages of a result must share one grid to be written as "
+                                  "a table");
+            else
+                rc = gather(st, prefix, pointer, n, &cols, &ncol, &cap, format == LO_FMT_STO, err);
+        }
+    } else {
+        rc = gather(result, "", "", n, &cols, &ncol, &cap, format == LO_FMT_STO, err);
+    }
+    if (rc) {
+        free(cols);
+        return rc;
+    }
+    buf b = {0};
+    char sep = format == LO_FMT_CSV ? ',' : '\t';
+    if (format == LO_FMT_STO) {
+        const char *proc = json_string_value(json_object_get(result, "process"));
+        bput(&b, "landopt_%s\nversion=1\nnRows=%d\nnColumns=%d\ninDegrees=no\nendheader\n",
+             proc ? proc : "result", n, ncol + 1);
+    }
+    bput(&b, "time");
+    for (int j = 0; j < ncol; j++)
+        bput(&b, "%c%s", sep, cols[j].label);
+    bput(&b, "\n");
+    if (format == LO_FMT_CSV) {
+        bput(&b, "s");
+        for (int j = 0; j < ncol; j++)
+            bput(&b, ",%s", cols[j].unit);
+        bput(&b, "\n");
+    }
+    for (int k = 0; k < n; k++) {
+        bput(&b, "%.10g", json_number_value(json_array_get(time, (size_t)k)));
+        for (int j = 0; j < ncol; j++) {
+            const json_t *e = json_array_get(cols[j].values, (size_t)k);
+            if (json_is_number(e))
+                bput(&b, "%c%.10g", sep, json_number_value(e) * cols[j].scale);
+            else
+                bput(&b, "%cnan", sep); /* null: a value the solve could not produce */
+        }
+        bput(&b, "\n");
+    }
+    free(cols);
+    if (b.oom) {
+        free(b.p);
+        return lo_error_set(err, LO_ENOMEM, "", "out of memory");
+    }
+    *text = b.p;
+    *len = b.len;
+    return 0;
+}
+
+int lo_result_write_file(const json_t *result, int format, const char *path, lo_error *err)
+{
+    char *text;
+    size_t len;
+    int rc = lo_result_emit(result, format, &text, &len, err);
+    if (rc) return rc;
+    FILE *f = strcmp(path, "-") ? fopen(path, "wb") : stdout;
+    if (!f) {
+        free(text);
+        return lo_error_set(err, LO_EIO, "", "cannot open %s for writing", path);
+    }
+    size_t w = fwrite(text, 1, len, f);
+    int bad = w != len;
+    if (f != stdout)
+        bad |= fclose(f) != 0;
+    else
+        bad |= fflush(f) != 0;
+    free(text);
+    if (bad) return lo_error_set(err, LO_EIO, "", "cannot write %s", path);
+    return 0;
+}
+
+/* ---------------------------------------------------------------------------------- summary */
+
+static const json_t *series_of(const json_t *res, const char *name)
+{
+    const json_t *a = json_object_get(json_object_get(res, "series"), name);
+    return json_is_array(a) ? a : NULL;
+}
+
+static double val(const json_t *arr, int k)
+{
+    const json_t *e = json_array_get(arr, (size_t)k);
+    return json_is_number(e) ? json_number_value(e) : NAN;
+}
+
+/* Index of the maximum (NaN skipped), or -1. */
+static int argmax(const json_t *arr)
+{
+    int best = -1;
+    double bv = -INFINITY;
+    for (int k = 0; k < (int)json_array_size(arr); k++) {
+        double v = val(arr, k);
+        if (v > bv) bv = v, best = k;
+    }
+    return best;
+}
+
+static void set_at(json_t *obj, const char *key, const json_t *arr, int k)
+{
+    if (arr && k >= 0 && isfinite(val(arr, k)))
+        json_object_set_new(obj, key, json_real(val(arr, k)));
+}
+
+int lo_result_summarize(json_t *result, lo_error *err)
+{
+    const json_t *time = json_object_get(result, "time");
+    if (!json_is_array(time))
+        return lo_error_set(err, LO_EINVAL, "/time", "the result has no \"time\" array");
+    int n = (int)json_array_size(time);
+    json_t *s = json_object();
+    const json_t *st = json_object_get(result, "status");
+    if (json_is_string(st)) json_object_set(s, "status", (json_t *)st);
+
+    const json_t *acl[2] = {series_of(result, "knee_r/F_acl_bw"),
+                            series_of(result, "knee_l/F_acl_bw")};
+    const char *side[2] = {"r", "l"};
+    json_t *pk = json_object(), *pt = json_object();
+    int kr = -1;
+    for (int sd = 0; sd < 2; sd++) {
+        if (!acl[sd]) continue;
+        int k = argmax(acl[sd]);
+        if (sd == 0) kr = k;
+        set_at(pk, side[sd], acl[sd], k);
+        set_at(pt, side[sd], time, k);
+    }
+    if (json_object_size(pk)) {
+        json_object_set_new(s, "peak_acl_bw", pk);
+        json_object_set_new(s, "peak_acl_time_s", pt);
+    } else {
+        json_decref(pk);
+        json_decref(pt);
+    }
+    const json_t *grf = series_of(result, "snow/total_normal_bw");
+    if (grf) {
+        int k = argmax(grf);
+        set_at(s, "peak_grf_bw", grf, k);
+        set_at(s, "peak_grf_time_s", time, k);
+        for (int i = 0; i < n; i++)
+            if (val(grf, i) > LO_RESULT_TOUCHDOWN_BW) {
+                double tt = val(time, i);
+                if (i > 0) {
+                    double g0 = val(grf, i - 1), g1 = val(grf, i);
+                    double t0 = val(time, i - 1);
+                    tt = t0 + (LO_RESULT_TOUCHDOWN_BW - g0) / (g1 - g0) * (tt - t0);
+                }
+                json_object_set_new(s, "touchdown_detected_s", json_real(tt));
+                break;
+            }
+    }
+    /* RMSD over the nodes per coordinate that has data */
+    json_t *rd = json_object(), *rm = json_object();
+    const json_t *units = json_object_get(result, "units");
+    for (int i = 0; i < LO_NQ; i++) {
+        char qn[80], dn[80];
+        snprintf(qn, sizeof qn, "q/%s", lo_coord_name(i));
+        snprintf(dn, sizeof dn, "data/%s", lo_coord_name(i));
+        const json_t *q = series_of(result, qn), *d = series_of(result, dn);
+        if (!q || !d || n == 0) continue;
+        double ss = 0;
+        int cnt = 0;
+        for (int k = 0; k < n; k++) {
+            double e = val(q, k) - val(d, k);
+            if (isfinite(e)) ss += e * e, cnt++;
+        }
+        if (!cnt) continue;
+        const char *u = json_string_value(json_object_get(units, qn));
+        int ang = u ? !strcmp(u, "rad") : !strcmp(lo_coord_unit(i), "rad");
+        double r = sqrt(ss / cnt);
+        if (ang)
+            json_object_set_new(rd, lo_coord_name(i), json_real(r * 180.0 / LO_PI));
+        else
+            json_object_set_new(rm, lo_coord_name(i), json_real(r));
+    }
+    json_object_set_new(s, "rmsd_deg", rd);
+    json_object_set_new(s, "rmsd_m", rm);
+    /* posture and moments at the right knee's peak ACL force */
+    if (kr >= 0) {
+        json_t *at = json_object();
+        set_at(at, "time_s", time, kr);
+        set_at(at, "trunk_lean_deg", series_of(result, "angle/trunk_lean_deg"), kr);
+        static const char *const ang[] = {"hip_flexion", "knee_flexion", "ankle_dorsiflexion"};
+        for (int a = 0; a < 3; a++) {
+            json_t *o = json_object();
+            for (int sd = 0; sd < 2; sd++) {
+                char nm[80];
+                snprintf(nm, sizeof nm, "angle/%s_%s_deg", ang[a], side[sd]);
+                set_at(o, side[sd], series_of(result, nm), kr);
+            }
+            char key[64];
+            snprintf(key, sizeof key, "%s_deg", ang[a]);
+            json_object_set_new(at, key, o);
+        }
+        json_t *mo = json_object();
+        static const char *const joints[] = {"hip_r", "knee_r", "ankle_r",
+                                             "hip_l", "knee_l", "ankle_l"};
+        for (int j = 0; j < 6; j++) {
+            char nm[80];
+            snprintf(nm, sizeof nm, "moment/%s_nm_per_kg", joints[j]);
+            set_at(mo, joints[j], series_of(result, nm), kr);
+        }
+        json_object_set_new(at, "moments_nm_per_kg", mo);
+        json_object_set_new(s, "at_peak_acl_r", at);
+    }
+    const json_t *solver = json_object_get(result, "solver");
+    const json_t *it = json_object_get(solver, "iterations");
+    const json_t *ws = json_object_get(solver, "wall_s");
+    if (it) json_object_set(s, "iterations", (json_t *)it);
+    if (ws) json_object_set(s, "solve_seconds", (json_t *)ws);
+    json_object_set_new(result, "summary", s);
+    return 0;
+}
+
+/* ------------------------------------------------------------------------------ trajectory */
+
+void lo_result_traj_cleanup(lo_result_traj *tr)
+{
+    free(tr->t);
+    free(tr->x);
+    free(tr->u);
+    memset(tr, 0, sizeof *tr);
+}
+
+int lo_result_read_trajectory(const json_t *result, const char *pointer, lo_result_traj *out,
+                              lo_error *err)
+{
+    memset(out, 0, sizeof *out);
+    char p[LO_ERROR_POINTER_MAX];
+    const json_t *res = result;
+    const json_t *stages = json_object_get(result, "stages");
+    char base[LO_ERROR_POINTER_MAX];
+    snprintf(base, sizeof base, "%s", pointer);
+    if (json_is_array(stages) && json_array_size(stages)) {
+        size_t last = json_array_size(stages) - 1;
+        res = json_array_get(stages, last);
+        snprintf(base, sizeof base, "%.200s/stages/%zu", pointer, last);
+    }
+    const json_t *time = json_object_get(res, "time");
+    snprintf(p, sizeof p, "%.200s/time", base);
+    if (!json_is_array(time) || json_array_size(time) < 2)
+        return lo_error_set(err, LO_EINVAL, p,
+                            "the result has no usable trajectory (\"time\" with at least 2 "
+                            "nodes); was its solve successful?");
+    int n = (int)json_array_size(time);
+    out->n = n;
+    out->nx = LO_NX;
+    out->nu = LO_NU;
+    out->t = malloc((size_t)n * sizeof(double));
+    out->x = malloc((size_t)n * LO_NX * sizeof(double));
+    out->u = malloc((size_t)n * LO_NU * sizeof(double));
+    if (!out->t || !out->x || !out->u) {
+        lo_result_traj_cleanup(out);
+        return lo_error_set(err, LO_ENOMEM, "", "out of memory");
+    }
+    for (int k = 0; k < n; k++) {
+        out->t[k] = val(time, k);
+        if (!isfinite(out->t[k]) || (k > 0 && !(out->t[k] > out->t[k - 1]))) {
+            snprintf(p, sizeof p, "%.200s/time/%d", base, k);
+            lo_result_traj_cleanup(out);
+            return lo_error_set(err, LO_EINVAL, p, "times must be finite and increasing");
+        }
+    }
+    for (int v = 0; v < LO_NX + LO_NU; v++) {
+        char name[80];
+        if (v < LO_NX)
+            snprintf(name, sizeof name, "%s", lo_state_name(v));
+        else
+            snprintf(name, sizeof name, "u/%s", lo_muscle_name(v - LO_NX));
+        const json_t *a = series_of(res, name);
+        snprintf(p, sizeof p, "%.120s/series/%.60s", base, name);
+        if (!a || (int)json_array_size(a) != n) {
+            lo_result_traj_cleanup(out);
+            return lo_error_set(err, LO_EINVAL, p,
+                                "the result lacks series '%s' with one value per node", name);
+        }
+        for (int k = 0; k < n; k++) {
+            double d = val(a, k);
+            if (!isfinite(d)) {
+                snprintf(p, sizeof p, "%.120s/series/%.60s/%d", base, name, k);
+                lo_result_traj_cleanup(out);
+                return lo_error_set(err, LO_EINVAL, p, "the value is not a finite number");
+            }
+            if (v < LO_NX)
+                out->x[k * LO_NX + v] = d;
+            else
+                out->u[k * LO_NU + v - LO_NX] = d;
+        }
+    }
+    return 0;
+}
+
+void lo_result_traj_eval(const lo_result_traj *tr, double t, double *x, double *u)
+{
+    int n = tr->n, lo = 0, hi = n - 1;
+    double w = 0.0;
+    if (t <= tr->t[0]) {
+        hi = 0;
+    } else if (t >= tr->t[n - 1]) {
+        lo = hi = n - 1;
+    } else {
+        while (hi - lo > 1) {
+            int mid = (lo + hi) / 2;
+            if (tr->t[mid] <= t)
+                lo = mid;
+            else
+                hi = mid;
+        }
+        w = (t - tr->t[lo]) / (tr->t[hi] - tr->t[lo]);
+    }
+    for (int v = 0; v < tr->nx; v++)
+        x[v] = (1 - w) * tr->x[lo * tr->nx + v] + w * tr->x[hi * tr->nx + v];
+    for (int v = 0; v < tr->nu; v++)
+        u[v] = (1 - w) * tr->u[lo * tr->nu + v] + w * tr->u[hi * tr->nu + v];
+}

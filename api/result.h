@@ -1,0 +1,68 @@
+/*
+ * result.h: the result document (api/FORMATS.md, "Result"): its summary, its trajectory (for
+ * warm starts), and its writers in JSON, CSV and OpenSim .sto. Functions here work on a stored
+ * result JSON alone, so the daemon can serve GET /jobs/{id}/results?format=csv|sto from the
+ * store without the model.
+ *
+ * A single-solve result has "time", "series" and "units" at the top. A multi-solve result
+ * (study, sweep) has "stages": [single results, each with "name" and "weight"] on one shared
+ * grid; the writers then emit one column per stage and series, named "<stage>:<series>".
+ *
+ * CSV: first line "time,<series names in document order>", second line the units
+ * ("s,m,rad,..."), then one row per node, numbers with 10 significant digits. The reader of
+ * tracking data (tracking.h) accepts that second line as its units row.
+ * .sto (OpenSim Storage, version 1): a name line, "version=1", "nRows=<nodes>",
+ * "nColumns=<1 + series>", "inDegrees=no", "endheader", a tab-separated label row with "time"
+ * first, then tab-separated rows. Series whose unit is degrees (names ending in "_deg") are
+ * converted to radians, so the file is consistently inDegrees=no.
+ */
+#ifndef LO_RESULT_H
+#define LO_RESULT_H
+
+#include <jansson.h>
+#include <stddef.h>
+
+#include "lo_error.h"
+
+enum lo_result_format { LO_FMT_JSON = 0, LO_FMT_CSV = 1, LO_FMT_STO = 2 };
+
+/* "json" | "csv" | "sto" -> enum lo_result_format, or -1. */
+int lo_result_format_parse(const char *name);
+/* MIME type of a format ("application/json", "text/csv", "text/plain"). Static string. */
+const char *lo_result_content_type(int format);
+
+/* Renders result (borrowed) in a format into *text (malloc'd, NUL-terminated, caller frees) of
+ * *len bytes. Returns 0, LO_EINVAL when the document lacks "time"/"series" or they disagree in
+ * length (err->pointer names the member), LO_ENOMEM. */
+int lo_result_emit(const json_t *result, int format, char **text, size_t *len, lo_error *err);
+/* The same into a file (path "-" = stdout). LO_EIO when it cannot be written. */
+int lo_result_write_file(const json_t *result, int format, const char *path, lo_error *err);
+
+/* Computes the "summary" of a single-solve result from its series (replacing any) and returns
+ * 0; fields whose series are missing are left out. Peaks are node values. rmsd: root mean
+ * square over the nodes of q/<c> - data/<c>, in deg for angles ("rmsd_deg") and m for positions
+ * ("rmsd_m"). The touchdown the solution shows: the first time the total snow normal force
+ * exceeds LO_RESULT_TOUCHDOWN_BW (linear interpolation between nodes). */
+#define LO_RESULT_TOUCHDOWN_BW 0.1
+int lo_result_summarize(json_t *result, lo_error *err);
+
+/* A trajectory read back from a result document, for warm starts and initial postures: n node
+ * times and, per node, nx states (names lo_state_name: "q/<coord>", ...) and nu controls
+ * ("u/<muscle>"), row-major. A multi-solve result gives its last stage. */
+typedef struct lo_result_traj {
+    int n, nx, nu;
+    double *t; /* [n] [s] */
+    double *x; /* [n * nx] */
+    double *u; /* [n * nu] */
+} lo_result_traj;
+
+/* Reads the skier's 82 states and 16 controls from result (borrowed). pointer: where the
+ * result sits (for errors). Returns 0, LO_EINVAL (missing or malformed series, non-finite
+ * values, times not increasing). */
+int lo_result_read_trajectory(const json_t *result, const char *pointer, lo_result_traj *out,
+                              lo_error *err);
+/* Linear interpolation of the trajectory at time t (held at the ends): x[nx], u[nu]. */
+void lo_result_traj_eval(const lo_result_traj *tr, double t, double *x, double *u);
+void lo_result_traj_cleanup(lo_result_traj *tr); /* safe on a zeroed struct */
+
+#endif
