@@ -1,0 +1,272 @@
+// plots.js: the paper's figures from result documents (api/FORMATS.md), drawn with uPlot.
+//
+// A figure is a set of panels; a panel plots one quantity over time for one or two results
+// ("runs": the baseline solid, the ACL-minimised dashed), the right side red and the left blue.
+// Series are found by name in result.series: knee_r/F_acl_bw, angle/<signal>_deg,
+// moment/<joint>_nm_per_kg, a/<muscle>, snow/<r|l|total>_<normal|tangential>_bw,
+// knee_<r|l>/<Fax|Fap|Ftf|Flig|F_acl>_bw. Time is result.time [s], touchdown at 0; every
+// panel marks touchdown and the ACL window (0 .. 50 ms, the paper's J_acl interval).
+
+const SIDE_COLOR = { r: '#d62728', l: '#1f77b4', total: '#333333' };
+const RUN_DASH = [null, [7, 4], [2, 3]];
+const EXTRA_COLORS = ['#2ca02c', '#9467bd', '#8c564b', '#e377c2', '#ff7f0e', '#17becf'];
+
+// Splits "knee_flexion_r_deg" / "vasti_r" / "hip_r_nm_per_kg" into {base, side, rest}.
+function splitSide(name) {
+  const m = /^(.*?)_(r|l|total)(_.*)?$/.exec(name);
+  if (!m) return { base: name, side: '', rest: '' };
+  return { base: m[1], side: m[2], rest: m[3] || '' };
+}
+
+function prettyName(s) {
+  return s.replace(/_/g, ' ');
+}
+
+// The series of a run under a prefix, grouped by base name: {base: {side: fullName}}, in the
+// order the result lists them.
+function groupSeries(result, prefix, suffixRe) {
+  const groups = new Map();
+  for (const name of Object.keys(result.series || {})) {
+    if (!name.startsWith(prefix)) continue;
+    let rest = name.slice(prefix.length);
+    if (suffixRe) {
+      if (!suffixRe.test(rest)) continue;
+      rest = rest.replace(suffixRe, '');
+    }
+    const s = splitSide(rest);
+    const key = s.base + s.rest;
+    if (!groups.has(key)) groups.set(key, {});
+    groups.get(key)[s.side || 'value'] = name;
+  }
+  return groups;
+}
+
+function sameArray(a, b) {
+  if (a === b) return true;
+  if (!a || !b || a.length !== b.length) return false;
+  for (let i = 0; i < a.length; i++) if (Math.abs(a[i] - b[i]) > 1e-12) return false;
+  return true;
+}
+
+// Marks touchdown (t = 0) and shades the ACL window on every panel.
+function touchdownPlugin(windowS) {
+  return {
+    hooks: {
+      drawClear: [
+        (u) => {
+          const ctx = u.ctx;
+          const x0 = u.valToPos(0, 'x', true);
+          const x1 = u.valToPos(windowS, 'x', true);
+          const { top, height } = u.bbox;
+          ctx.save();
+          ctx.fillStyle = 'rgba(255, 170, 0, 0.10)';
+          ctx.fillRect(x0, top, Math.max(0, x1 - x0), height);
+          ctx.strokeStyle = 'rgba(0, 0, 0, 0.35)';
+          ctx.setLineDash([3, 3]);
+          ctx.beginPath();
+          ctx.moveTo(x0, top);
+          ctx.lineTo(x0, top + height);
+          ctx.stroke();
+          ctx.restore();
+        },
+      ],
+    },
+  };
+}
+
+// lines: [{label, t, y, color, dash}]. Returns the uPlot instance (or null when nothing to plot).
+function makePanel(container, title, yLabel, lines, opts) {
+  const o = opts || {};
+  lines = lines.filter((l) => l.y && l.y.length);
+  const box = document.createElement('div');
+  box.className = 'panel';
+  container.appendChild(box);
+  if (!lines.length) {
+    box.innerHTML = `<div class="panel-empty">${title}: not in this result</div>`;
+    return null;
+  }
+  let data;
+  if (lines.every((l) => sameArray(l.t, lines[0].t))) {
+    data = [lines[0].t, ...lines.map((l) => l.y)];
+  } else {
+    data = uPlot.join(lines.map((l) => [l.t, l.y]));
+  }
+  const width = Math.max(240, Math.floor(box.clientWidth || container.clientWidth || 400));
+  const plot = new uPlot(
+    {
+      title,
+      width,
+      height: o.height || 210,
+      scales: { x: { time: false }, y: o.yLog ? { distr: 3 } : o.yRange ? { range: o.yRange } : {} },
+      axes: [
+        { label: o.xLabel || 'time [s]', size: 36, labelSize: 16 },
+        { label: yLabel, size: 52, labelSize: 16 },
+      ],
+      legend: { show: o.legend !== false, live: true },
+      cursor: { sync: { key: 'landopt-t' } },
+      series: [
+        { label: 't', value: (u, v) => (v == null ? '' : v.toFixed(3) + ' s') },
+        ...lines.map((l) => ({
+          label: l.label,
+          stroke: l.color,
+          width: 1.6,
+          dash: l.dash || undefined,
+          spanGaps: true,
+          value: (u, v) => (v == null ? '' : Number(v).toPrecision(3)),
+        })),
+      ],
+      plugins: o.noTouchdown ? [] : [touchdownPlugin(o.aclWindow || 0.05)],
+    },
+    data,
+    box,
+  );
+  return plot;
+}
+
+function seriesOf(run, name) {
+  const s = run.result.series || {};
+  return s[name];
+}
+
+// One line per side for each run of a group {side: name}.
+function sideLines(runs, group, labelBase) {
+  const lines = [];
+  runs.forEach((run, k) => {
+    const g = group(run);
+    if (!g) return;
+    let extra = 0;
+    for (const side of Object.keys(g)) {
+      const color = SIDE_COLOR[side] || EXTRA_COLORS[extra++ % EXTRA_COLORS.length];
+      const who = side === 'value' ? labelBase || '' : side.toUpperCase();
+      lines.push({
+        label: runs.length > 1 ? `${who} ${run.label}`.trim() : who || run.label,
+        t: run.result.time,
+        y: seriesOf(run, g[side]),
+        color,
+        dash: RUN_DASH[k],
+      });
+    }
+  });
+  return lines;
+}
+
+function section(parent, id, title, note) {
+  const s = document.createElement('section');
+  s.className = 'figure';
+  s.id = id;
+  s.innerHTML = `<h3>${title}</h3>` + (note ? `<p class="note">${note}</p>` : '');
+  const grid = document.createElement('div');
+  grid.className = 'panels';
+  s.appendChild(grid);
+  parent.appendChild(s);
+  return grid;
+}
+
+function aclWindowOf(runs) {
+  for (const r of runs) {
+    const w = r.result.provenance && r.result.provenance.options && r.result.provenance.options.acl;
+    if (w && typeof w.window_s === 'number') return w.window_s;
+  }
+  return 0.05;
+}
+
+// Draws every figure of the paper for runs = [{label, result}] into parent; returns the plots.
+function drawFigures(parent, runs) {
+  const plots = [];
+  const win = aclWindowOf(runs);
+  const add = (p) => p && plots.push(p);
+  const base = runs[0].result;
+
+  // Fig.: ACL force of both knees.
+  let g = section(parent, 'fig-acl', 'ACL force', 'Right (red) and left (blue) knee; touchdown at 0, the shaded band is the ACL window of the objective.');
+  add(
+    makePanel(g, 'ACL force', 'F_ACL [BW]',
+      sideLines(runs, (run) => {
+        const s = run.result.series || {};
+        const o = {};
+        if (s['knee_r/F_acl_bw']) o.r = 'knee_r/F_acl_bw';
+        if (s['knee_l/F_acl_bw']) o.l = 'knee_l/F_acl_bw';
+        return o;
+      }),
+      { height: 260, aclWindow: win }),
+  );
+
+  // Fig.: trunk lean and joint angles.
+  g = section(parent, 'fig-angles', 'Trunk lean and joint angles', 'Paper convention: trunk lean to the vertical, hip and knee flexion, ankle dorsiflexion positive.');
+  for (const [key] of groupSeries(base, 'angle/', /_deg$/)) {
+    add(
+      makePanel(g, prettyName(key), 'angle [deg]',
+        sideLines(runs, (run) => groupSeries(run.result, 'angle/', /_deg$/).get(key), prettyName(key)),
+        { aclWindow: win }),
+    );
+  }
+
+  // Fig.: joint moments.
+  g = section(parent, 'fig-moments', 'Joint moments', 'Net joint moments per body mass; hip extension, knee extension and ankle plantarflexion positive.');
+  for (const [key] of groupSeries(base, 'moment/', /_nm_per_kg$/)) {
+    add(
+      makePanel(g, prettyName(key) + ' moment', 'moment [N m/kg]',
+        sideLines(runs, (run) => groupSeries(run.result, 'moment/', /_nm_per_kg$/).get(key)),
+        { aclWindow: win }),
+    );
+  }
+
+  // Fig.: the 16 activations, one panel per muscle and side.
+  g = section(parent, 'fig-activations', 'Muscle activations', 'All 16 muscles, activation 0..1.');
+  g.classList.add('small');
+  for (const name of Object.keys(base.series || {})) {
+    if (!name.startsWith('a/')) continue;
+    const side = splitSide(name.slice(2)).side;
+    add(
+      makePanel(g, prettyName(name.slice(2)), 'activation',
+        runs.map((run, k) => ({
+          label: run.label,
+          t: run.result.time,
+          y: seriesOf(run, name),
+          color: SIDE_COLOR[side] || '#333',
+          dash: RUN_DASH[k],
+        })),
+        { height: 150, yRange: [0, 1], legend: runs.length > 1, aclWindow: win }),
+    );
+  }
+
+  // Fig.: snow forces.
+  g = section(parent, 'fig-snow', 'Snow forces', 'Per ski and total, in body weights.');
+  for (const [key] of groupSeries(base, 'snow/', /_bw$/)) {
+    add(
+      makePanel(g, 'snow ' + prettyName(key), 'force [BW]',
+        sideLines(runs, (run) => groupSeries(run.result, 'snow/', /_bw$/).get(key)),
+        { aclWindow: win }),
+    );
+  }
+
+  // Knee loading (the paper's eqs. 6-8): per knee, all terms.
+  g = section(parent, 'fig-knee', 'Knee loading', 'Axial and anterior-posterior knee reaction, tibiofemoral contact, ligament and ACL force.');
+  for (const side of ['r', 'l']) {
+    const lines = [];
+    runs.forEach((run, k) => {
+      let c = 0;
+      for (const term of ['Fax', 'Fap', 'Ftf', 'Flig', 'F_acl']) {
+        const y = seriesOf(run, `knee_${side}/${term}_bw`);
+        const color = EXTRA_COLORS[c++];
+        if (y) lines.push({ label: runs.length > 1 ? `${term} ${run.label}` : term, t: run.result.time, y, color, dash: RUN_DASH[k] });
+      }
+    });
+    add(makePanel(g, side === 'r' ? 'right knee' : 'left knee', 'force [BW]', lines, { aclWindow: win }));
+  }
+  return plots;
+}
+
+// IPOPT convergence while a job runs: objective and primal infeasibility per iteration.
+function drawConvergence(container, iterations) {
+  container.innerHTML = '';
+  if (!iterations || iterations.length < 2) return null;
+  const n = iterations.map((r) => r.n);
+  const pos = (v) => (typeof v === 'number' && v > 0 ? v : null);
+  return makePanel(container, 'IPOPT convergence', 'value (log)',
+    [
+      { label: 'objective', t: n, y: iterations.map((r) => pos(r.objective)), color: '#2ca02c' },
+      { label: 'inf_pr', t: n, y: iterations.map((r) => pos(r.inf_pr)), color: '#9467bd' },
+    ],
+    { noTouchdown: true, xLabel: 'iteration', height: 180, yLog: true });
+}
