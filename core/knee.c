@@ -325,3 +325,106 @@ int lo_knee_loads_eval(const lo_knee_params *p, double theta_deg, double fax, do
     }
     return isfinite(facl) && isfinite(ftf) ? 0 : LO_EDOMAIN;
 }
+
+/* ---- from a model state ---- */
+
+int lo_knee_eval_jac(lo_model *m, enum lo_side side, const double *x, const double *xdot,
+                     lo_knee_loads *out, double *jx, double *jxdot)
+{
+    const lo_knee_params *kp = &lo_model_params_of(m)->knee;
+    const int ik = side == LO_LEFT ? LO_Q_KNEE_L : LO_Q_KNEE_R;
+    const int ih = side == LO_LEFT ? LO_Q_HIP_L : LO_Q_HIP_R;
+    const int mb = side == LO_LEFT ? LO_M_ILIOPSOAS_L : LO_M_ILIOPSOAS_R;
+    const int want = jx != NULL || jxdot != NULL;
+    double F[2], dF_dx[2 * LO_NX], dF_dxdot[2 * LO_NX];
+    double fm[LO_NMUS], dfm_dx[LO_NMUS * LO_NX];
+    int rc =
+        lo_model_joint_reaction(m, ik, x, xdot, F, want ? dF_dx : NULL, want ? dF_dxdot : NULL);
+    if (rc) return rc;
+    rc = lo_model_muscle_forces(m, x, fm, want ? dfm_dx : NULL);
+    if (rc) return rc;
+    const double *q = x + LO_X_Q;
+    double alpha = lo_model_shank_angle(q, side);
+    double c = cos(alpha), s = sin(alpha);
+    /* xhat = (c, s), yhat = (-s, c); Fax = -F . yhat, Fap = -F . xhat (knee.h) */
+    double fax = s * F[0] - c * F[1];
+    double fap = -(c * F[0] + s * F[1]);
+    const int iq1 = mb + (LO_M_RECTUS_R - LO_M_ILIOPSOAS_R),
+              iq2 = mb + (LO_M_VASTI_R - LO_M_ILIOPSOAS_R),
+              ihm = mb + (LO_M_HAMSTRINGS_R - LO_M_ILIOPSOAS_R),
+              ig = mb + (LO_M_GASTROC_R - LO_M_ILIOPSOAS_R);
+    double fq = fm[iq1] + fm[iq2], fh = fm[ihm], fg = fm[ig];
+    double theta = -q[ik] / LO_DEG;
+    double P[LO_KNEE_NRES][LO_KNEE_NIN];
+    lo_knee_loads l;
+    rc = lo_knee_loads_eval(kp, theta, fax, fap, fq, fh, fg, &l, want ? P : NULL);
+    if (out) *out = l;
+    if (rc) return rc;
+    if (!want) return 0;
+    /* chain rule, column by column: inputs (fax, fap, fq, fh, fg, theta) per state */
+    for (int k = 0; k < LO_NX; k++) {
+        /* the shank angle is trunk_tilt + hip + knee (multibody.h: theta_b = theta_parent + q) */
+        double dalpha = (k == LO_X_Q + LO_Q_TRUNK_TILT || k == LO_X_Q + ih || k == LO_X_Q + ik);
+        double din[LO_KNEE_NIN];
+        din[LO_KNEE_IN_FAX] = s * dF_dx[k] - c * dF_dx[LO_NX + k] - fap * dalpha;
+        din[LO_KNEE_IN_FAP] = -(c * dF_dx[k] + s * dF_dx[LO_NX + k]) + fax * dalpha;
+        din[LO_KNEE_IN_FQ] = dfm_dx[iq1 * LO_NX + k] + dfm_dx[iq2 * LO_NX + k];
+        din[LO_KNEE_IN_FH] = dfm_dx[ihm * LO_NX + k];
+        din[LO_KNEE_IN_FG] = dfm_dx[ig * LO_NX + k];
+        din[LO_KNEE_IN_THETA] = k == LO_X_Q + ik ? -1.0 / LO_DEG : 0.0;
+        if (jx) {
+            jx[LO_KNEE_J_FAX * LO_NX + k] = din[LO_KNEE_IN_FAX];
+            jx[LO_KNEE_J_FAP * LO_NX + k] = din[LO_KNEE_IN_FAP];
+            for (int r = 0; r < LO_KNEE_NRES; r++) {
+                double v = 0.0;
+                for (int j = 0; j < LO_KNEE_NIN; j++)
+                    v += P[r][j] * din[j];
+                jx[(LO_KNEE_J_FTF + r) * LO_NX + k] = v;
+            }
+        }
+        if (jxdot) {
+            double dax = s * dF_dxdot[k] - c * dF_dxdot[LO_NX + k];
+            double dap = -(c * dF_dxdot[k] + s * dF_dxdot[LO_NX + k]);
+            jxdot[LO_KNEE_J_FAX * LO_NX + k] = dax;
+            jxdot[LO_KNEE_J_FAP * LO_NX + k] = dap;
+            for (int r = 0; r < LO_KNEE_NRES; r++)
+                jxdot[(LO_KNEE_J_FTF + r) * LO_NX + k] =
+                    P[r][LO_KNEE_IN_FAX] * dax + P[r][LO_KNEE_IN_FAP] * dap;
+        }
+    }
+    return 0;
+}
+
+int lo_knee_eval(lo_model *m, enum lo_side side, const double *x, const double *xdot,
+                 lo_knee_loads *out, double *dfacl_dx, double *dfacl_dxdot)
+{
+    double jx[LO_KNEE_NJ * LO_NX], jxdot[LO_KNEE_NJ * LO_NX];
+    int rc =
+        lo_knee_eval_jac(m, side, x, xdot, out, dfacl_dx ? jx : NULL, dfacl_dxdot ? jxdot : NULL);
+    if (rc) return rc;
+    if (dfacl_dx) memcpy(dfacl_dx, jx + LO_KNEE_J_FACL * LO_NX, LO_NX * sizeof(double));
+    if (dfacl_dxdot) memcpy(dfacl_dxdot, jxdot + LO_KNEE_J_FACL * LO_NX, LO_NX * sizeof(double));
+    return 0;
+}
+
+int lo_knee_acl_cost(void *ctx, double t, const double *x, const double *xdot, const double *u,
+                     double *g, double *dg_dx, double *dg_dxdot, double *dg_du)
+{
+    const lo_knee_acl_ctx *c = ctx;
+    double gx[LO_NX], gxd[LO_NX];
+    *g = 0.0;
+    for (int side = 0; side < 2; side++) {
+        lo_knee_loads l;
+        int rc = lo_knee_eval(c->model, (enum lo_side)side, x, xdot, &l, dg_dx ? gx : NULL,
+                              dg_dxdot ? gxd : NULL);
+        if (rc) return rc;
+        double r = l.f_acl / c->c;
+        *g += 0.5 * r * r;
+        /* d/dv 1/2 (F/c)^2 = F/c^2 dF/dv */
+        for (int k = 0; k < LO_NX; k++) {
+            if (dg_dx) dg_dx[k] += r / c->c * gx[k];
+            if (dg_dxdot) dg_dxdot[k] += r / c->c * gxd[k];
+        }
+    }
+    return isfinite(*g) ? 0 : LO_EDOMAIN;
+}

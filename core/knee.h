@@ -59,6 +59,7 @@
 
 #include "knee_params.h"
 #include "lo_error.h"
+#include "model.h"
 
 /* The compiled-in defaults (provenance in knee.c and lo_knee_provenance). */
 void lo_knee_params_default(lo_knee_params *p);
@@ -116,6 +117,40 @@ enum lo_knee_result {
 int lo_knee_loads_eval(const lo_knee_params *p, double theta_deg, double fax, double fap, double fq,
                        double fh, double fg, lo_knee_loads *out,
                        double partials[LO_KNEE_NRES][LO_KNEE_NIN]);
+
+/* Rows of the Jacobians of lo_knee_eval_jac (each LO_NX long). */
+enum lo_knee_jac_row {
+    LO_KNEE_J_FAX = 0,
+    LO_KNEE_J_FAP,
+    LO_KNEE_J_FTF,
+    LO_KNEE_J_FLIG,
+    LO_KNEE_J_FACL_LINEAR,
+    LO_KNEE_J_FACL,
+    LO_KNEE_NJ
+};
+
+/* One knee from a model state (x, xdot: LO_NX each): F_J from lo_model_joint_reaction at the
+ * side's knee, the tibia axes from lo_model_shank_angle, Fq, Fh, Fg from lo_model_muscle_forces,
+ * theta = -knee_angle, the data from lo_model_params_of(m)->knee. jx and jxdot (when not NULL,
+ * LO_KNEE_NJ x LO_NX row-major, fully written) receive d(Fax, Fap, Ftf, Flig, F_ACL_linear,
+ * F_ACL)/dx and /dxdot (only the qddot part of xdot enters, through F_J). Uses the model's work
+ * arrays (not thread-safe, like lo_model_eval) and the stack, never the heap. Returns 0 or
+ * LO_EDOMAIN. */
+int lo_knee_eval_jac(lo_model *m, enum lo_side side, const double *x, const double *xdot,
+                     lo_knee_loads *out, double *jx, double *jxdot);
+/* The same with only the gradients of F_ACL (LO_NX each, when not NULL). */
+int lo_knee_eval(lo_model *m, enum lo_side side, const double *x, const double *xdot,
+                 lo_knee_loads *out, double *dfacl_dx, double *dfacl_dxdot);
+
+/* The paper's J_acl integrand (eq. 10) as an lo_node_cost_fn (ocp.h):
+ * g = 1/2 ((F_ACL,R / c)^2 + (F_ACL,L / c)^2) with gradients ADDED to dg_dx, dg_dxdot (the
+ * caller zeroes them); dg_du is untouched (F_ACL does not depend on u). ctx: lo_knee_acl_ctx. */
+typedef struct lo_knee_acl_ctx {
+    lo_model *model; /* borrowed */
+    double c;        /* normalising force [N] (the paper: 1000 N), > 0 */
+} lo_knee_acl_ctx;
+int lo_knee_acl_cost(void *ctx, double t, const double *x, const double *xdot, const double *u,
+                     double *g, double *dg_dx, double *dg_dxdot, double *dg_du);
 
 /* Provenance of the default knee data, for result documents ("estimates"). */
 typedef struct lo_knee_provenance_entry {

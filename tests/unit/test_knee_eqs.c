@@ -169,6 +169,13 @@ static void test_partials(void)
         in[LO_KNEE_IN_FG] = urand(0, 3000);
         in[LO_KNEE_IN_THETA] = urand(-10, 130);
         if (trial % 3 == 0) p.phi_g = urand(-10, 10); /* exercise the phi_g terms */
+        if (trial % 4 == 1) { /* put F_ACL_linear into the softplus's bend, |z| < 2 eps */
+            lo_knee_loads l0, l1;
+            lo_knee_loads_eval(&p, in[5], in[0], 0.0, in[2], in[3], in[4], &l0, NULL);
+            lo_knee_loads_eval(&p, in[5], in[0], 1.0, in[2], in[3], in[4], &l1, NULL);
+            double zt = urand(-2, 2) * p.acl_smooth;
+            in[LO_KNEE_IN_FAP] = (zt - l0.f_acl_linear) / (l1.f_acl_linear - l0.f_acl_linear);
+        }
         double P[LO_KNEE_NRES][LO_KNEE_NIN];
         lo_knee_loads l;
         ASSERT_INT_EQ(lo_knee_loads_eval(&p, in[5], in[0], in[1], in[2], in[3], in[4], &l, P), 0);
