@@ -25,6 +25,13 @@
  *          F100), to be replaced by digitised curves. Linear extrapolation into hyperextension
  *          below -5 deg, held above 90 deg (reference section 1.2).
  *   acl_smooth: 10 N [E], a numerical choice.
+ *
+ * From a model state (lo_knee_eval_jac): theta = -knee_angle; the tibia axes rotate with the
+ * shank angle alpha = trunk_tilt + hip + knee (all gear signs +1 on that path, multibody.h), so
+ * dFax/dalpha = -Fap and dFap/dalpha = Fax; F_J and its derivatives come from the multibody
+ * engineer's lo_model_joint_reaction, the muscle forces from lo_model_muscle_forces; the chain
+ * rule through the partials of eqs. 6-8 gives every intermediate's gradient. The work arrays
+ * (2 + 16 rows of LO_NX) live on the stack, about 12 kB.
  */
 #include "knee.h"
 

@@ -230,11 +230,57 @@ static void test_derivatives(void)
     lo_model_destroy(m);
 }
 
+/* The J_acl integrand (paper eq. 10) and its gradients, which it adds to what is there. */
+static void test_acl_cost(void)
+{
+    lo_model_params p;
+    lo_model_params_default(&p);
+    lo_model *m = NULL;
+    lo_error e;
+    ASSERT_INT_EQ(lo_model_create(&p, &m, &e), 0);
+    double x[LO_NX], xdot[LO_NX], u[LO_NU] = {0};
+    posture(m, -0.3, 0.6, -0.25, 0.002, 15.0, 1, x, xdot);
+    /* a stretched vasti tendon on both sides: quadriceps pull at 14 deg flexion */
+    x[LO_X_LCE + LO_M_VASTI_R] *= 0.9;
+    x[LO_X_LCE + LO_M_VASTI_L] *= 0.95;
+    lo_knee_loads r, l;
+    ASSERT_INT_EQ(lo_knee_eval(m, LO_RIGHT, x, xdot, &r, NULL, NULL), 0);
+    ASSERT_INT_EQ(lo_knee_eval(m, LO_LEFT, x, xdot, &l, NULL, NULL), 0);
+    printf("acl cost state: F_ACL right %.1f N (Fq %.0f N), left %.1f N (Fq %.0f N)\n", r.f_acl,
+           r.fq, l.f_acl, l.fq);
+    EXPECT_TRUE(r.f_acl > 50.0 && l.f_acl > 50.0);
+    lo_knee_acl_ctx ctx = {m, 1000.0};
+    double g, gx[LO_NX], gxd[LO_NX], gu[LO_NU];
+    for (int k = 0; k < LO_NX; k++)
+        gx[k] = gxd[k] = 1.0;
+    for (int k = 0; k < LO_NU; k++)
+        gu[k] = 1.0;
+    ASSERT_INT_EQ(lo_knee_acl_cost(&ctx, 0.0, x, xdot, u, &g, gx, gxd, gu), 0);
+    EXPECT_NEAR(g, 0.5 * (pow(r.f_acl / 1000.0, 2) + pow(l.f_acl / 1000.0, 2)), 1e-15);
+    for (int k = 0; k < LO_NU; k++)
+        EXPECT_NEAR(gu[k], 1.0, 0.0);
+    for (int blk = 0; blk < 2; blk++)
+        for (int k = 0; k < LO_NX; k++) {
+            double *v = blk ? xdot : x, save = v[k], h = k >= LO_X_LCE ? 1e-7 : 1e-6, gp, gm;
+            v[k] = save + h;
+            lo_knee_acl_cost(&ctx, 0.0, x, xdot, u, &gp, NULL, NULL, NULL);
+            v[k] = save - h;
+            lo_knee_acl_cost(&ctx, 0.0, x, xdot, u, &gm, NULL, NULL, NULL);
+            v[k] = save;
+            double fd = (gp - gm) / (2 * h), an = (blk ? gxd : gx)[k] - 1.0;
+            if (!(fabs(an - fd) <= 1e-14 * (1 + g) / h + 1e-5 * fabs(fd))) /* 100x roundoff */
+                LO_FAIL_("d g / d %s%s: analytic %.9g vs fd %.9g", blk ? "xdot:" : "",
+                         lo_state_name(k), an, fd);
+        }
+    lo_model_destroy(m);
+}
+
 int main(void)
 {
     TEST_RUN(test_shank_angle);
     TEST_RUN(test_free_body_level);
     TEST_RUN(test_free_body_slope);
     TEST_RUN(test_derivatives);
+    TEST_RUN(test_acl_cost);
     return TEST_DONE();
 }
