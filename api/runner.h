@@ -31,6 +31,12 @@ typedef struct lo_job_limits {
 
 void lo_job_limits_default(lo_job_limits *lim);
 
+/* Loads the base model once (daemon start, CLI): the compiled-in defaults, then the model file
+ * at model_file_or_null (api/model_json.h) when not NULL. Jobs apply their "model" overrides on
+ * top of it. Without a call, the defaults are used. Call before forking workers; not
+ * thread-safe. Returns 0, LO_EIO, LO_ELIMIT, LO_EPARSE or LO_EINVAL (err names the field). */
+int lo_runner_init(const char *model_file_or_null, lo_error *err);
+
 typedef struct lo_job lo_job; /* a parsed, validated job (opaque) */
 
 /* Parses and validates a job. process_id: "track" | "minimize_acl" | "study" | "sweep" |

@@ -1,0 +1,812 @@
+/*
+ * runner.c: runs a parsed job (runner.h, job.h) and writes its result document (FORMATS.md).
+ *
+ * One solve (a "stage") is Heinrich et al. 2020's optimal control problem on the skier:
+ *   model     the base parameters loaded once by lo_runner_init, with the job's overrides;
+ *   grid      t0..t1 with `nodes` nodes, denser by touchdown_refine in [tc - 0.01, tc + max(window,
+ *             0.1)] s (lo_ocp_grid_refined), touchdown tc = acl.touchdown_s;
+ *   bounds    0 <= u <= 1 (eq. 3b), 0 <= a <= 1, 0.2 <= lce <= 2.5 Lceopt;
+ *   eq. 3c    read as: the hip position (trunk_tx and trunk_ty, the trunk's origin at the hip) at
+ *             the first node t0, where the simulation begins, equals the data there. The paper
+ *             writes t = 0 but explains it as "the initial position of the hip ... at the
+ *             beginning of the simulations", i.e. at t0 = -0.1 s;
+ *   posture   optionally all 25 coordinates at the first node fixed to a given posture (the
+ *             ACL-minimising job holds the baseline's, section 2.4);
+ *   objective J1 (eq. 4) over the tracked signals, J2 (eq. 5) over the 16 activations, w J_acl
+ *             (eqs. 9-10, lo_knee_acl_cost over [tc, tc + window]), and a small regularisation
+ *             of excitation changes between nodes (weights.regularization);
+ *   guess     q from the data's spline, qdot its derivative, activations 0.05 and fibre lengths
+ *             of static equilibrium (lo_model_equilibrium_state), excitations 0.05; or a warm
+ *             start: a result's series interpolated linearly onto this grid.
+ * A study solves w = 0 and then w = weights.acl, the second warm-started from the first and
+ * holding its first-node posture; a sweep does the same through its list of weights, each stage
+ * starting from its neighbour. A stage that ends neither optimal nor acceptable ends the job.
+ *
+ * Post-processing per node: states and controls, muscle forces, net joint moments from inverse
+ * dynamics in the paper's signs per kg body mass, snow forces per ski and total in BW (body mass
+ * x g, equipment excluded), both knees' Fax, Fap, Ftf, Flig, F_ACL in N and BW, the tracked
+ * angles in the paper's reporting convention (trunk lean forward from the true vertical = lean
+ * forward from the slope normal + slope angle; hip flexion; knee flexion = -knee_angle; ankle
+ * dorsiflexion), the data, and the stick figure. Verification: lo_model_simulate integrates the
+ * optimal excitations from the optimal first state with 4 backward-Euler substeps per interval;
+ * the largest distance between that trajectory and the collocation one is reported.
+ */
+#include "runner.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+#include "ipopt_adapter.h"
+#include "job.h"
+#include "knee.h"
+#include "model.h"
+#include "model_json.h"
+#include "ocp.h"
+#include "result.h"
+#include "testproblems.h"
+
+#define LO_PI              3.14159265358979323846
+#define LO_A_GUESS         0.05 /* activation and excitation of the data guess [-] */
+#define LO_LCE_MIN         0.2  /* fibre length bounds [Lceopt] */
+#define LO_LCE_MAX         2.5
+#define LO_VERIFY_SUBSTEPS 4 /* forward-simulation steps per collocation interval */
+
+static lo_model_params g_base;
+static int g_have_base;
+static char g_model_file[512];
+
+int lo_runner_init(const char *model_file_or_null, lo_error *err)
+{
+    lo_model_params p;
+    int rc = lo_model_params_load_file(model_file_or_null, &p, err);
+    if (rc) return rc;
+    g_base = p;
+    g_have_base = 1;
+    snprintf(g_model_file, sizeof g_model_file, "%s",
+             model_file_or_null ? model_file_or_null : "(defaults)");
+    return 0;
+}
+
+static const lo_model_params *base_params(void)
+{
+    if (!g_have_base) {
+        lo_model_params_default(&g_base);
+        g_have_base = 1;
+        snprintf(g_model_file, sizeof g_model_file, "(defaults)");
+    }
+    return &g_base;
+}
+
+static int apply_overrides(const json_t *overrides, const char *pointer, lo_model_params *p,
+                           lo_error *err)
+{
+    *p = *base_params();
+    if (!overrides) return 0;
+    lo_error e;
+    lo_error_clear(&e);
+    int rc = lo_model_params_from_json(overrides, p, &e);
+    if (rc) {
+        char ptr[LO_ERROR_POINTER_MAX + 32];
+        snprintf(ptr, sizeof ptr, "%s%s", pointer, e.pointer);
+        return lo_error_set(err, rc, ptr, "%s", e.text);
+    }
+    return 0;
+}
+
+int lo_runner_check_model(const json_t *overrides, const char *pointer, lo_error *err)
+{
+    lo_model_params *p = malloc(sizeof *p);
+    if (!p) return lo_error_set(err, LO_ENOMEM, "", "out of memory");
+    int rc = apply_overrides(overrides, pointer, p, err);
+    free(p);
+    return rc;
+}
+
+static double now_s(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return ts.tv_sec + 1e-9 * ts.tv_nsec;
+}
+
+/* ------------------------------------------------------------------------ progress plumbing */
+
+typedef struct run_ctx {
+    const lo_run_hooks *hooks;
+    const char *stage;
+    int stage_index, stage_count;
+    double t_start;
+    int cancelled;
+} run_ctx;
+
+static int on_iteration(void *vctx, const lo_ocp_progress *p)
+{
+    run_ctx *c = vctx;
+    if (c->hooks && c->hooks->progress) {
+        lo_progress e = {c->stage,     c->stage_index,       c->stage_count,
+                         p->iteration, p->objective,         p->inf_pr,
+                         p->inf_du,    now_s() - c->t_start, 0.0};
+        double within = p->iteration / (p->iteration + 100.0);
+        e.fraction = (c->stage_index + within) / c->stage_count;
+        c->hooks->progress(c->hooks->ctx, &e);
+    }
+    if (c->hooks && c->hooks->cancelled && c->hooks->cancelled(c->hooks->ctx)) {
+        c->cancelled = 1;
+        return 1;
+    }
+    return 0;
+}
+
+static void stage_event(run_ctx *c)
+{
+    if (!c->hooks || !c->hooks->progress) return;
+    lo_progress e = {c->stage,
+                     c->stage_index,
+                     c->stage_count,
+                     0,
+                     NAN,
+                     NAN,
+                     NAN,
+                     now_s() - c->t_start,
+                     (double)c->stage_index / c->stage_count};
+    c->hooks->progress(c->hooks->ctx, &e);
+}
+
+/* --------------------------------------------------------------------------------- JSON bits */
+
+static json_t *jnum(double v)
+{
+    return isfinite(v) ? json_real(v) : json_null();
+}
+
+static json_t *jarray(const double *v, int n, int stride)
+{
+    json_t *a = json_array();
+    for (int k = 0; k < n; k++)
+        json_array_append_new(a, jnum(v[(size_t)k * stride]));
+    return a;
+}
+
+static void add_series(json_t *series, json_t *units, const char *name, const char *unit,
+                       json_t *values)
+{
+    json_object_set_new(series, name, values);
+    json_object_set_new(units, name, json_string(unit));
+}
+
+static json_t *solver_json(const lo_ocp_result *r)
+{
+    return json_pack(
+        "{s:i,s:f,s:f,s:f,s:o,s:o,s:o,s:i,s:s,s:I,s:I,s:I,s:I,s:I}", "iterations", r->iterations,
+        "wall_s", r->wall_s, "ipopt_s", r->solver_s, "eval_s", r->eval_s, "primal_infeasibility",
+        jnum(r->inf_pr), "dual_infeasibility", jnum(r->inf_du), "max_constraint_violation",
+        jnum(r->max_violation), "ipopt_status", r->ipopt_status, "ipopt_message", r->message,
+        "n_objective", (json_int_t)r->eval.n_obj, "n_gradient", (json_int_t)r->eval.n_grad,
+        "n_constraints", (json_int_t)r->eval.n_con, "n_jacobian", (json_int_t)r->eval.n_jac,
+        "n_domain_errors", (json_int_t)r->eval.n_domain_errors);
+}
+
+static json_t *objective_json(const lo_ocp_result *r)
+{
+    json_t *o = json_object();
+    for (int k = 0; k < r->nterms; k++)
+        json_object_set_new(o, r->term_name[k], jnum(r->term[k]));
+    json_object_set_new(o, "total", jnum(r->objective));
+    return o;
+}
+
+static json_t *diagnosis_json(const lo_ocp_result *r)
+{
+    json_t *d = json_array();
+    for (int k = 0; k < r->ndiag; k++)
+        json_array_append_new(d, json_string(r->diag[k]));
+    return d;
+}
+
+/* ------------------------------------------------------------------------------- selftest */
+
+/* The minimum-effort rest-to-rest move of a double integrator (testproblems.h, pendulum with
+ * g = 0, d = 0): theta 0 -> 1 rad in T = 1 s; the exact optimum is u(t) = 6 (1 - 2t/T) I/(tmax
+ * T^2). */
+static int run_selftest(const lo_job *job, run_ctx *rc_, json_t **out, lo_error *err)
+{
+    lo_pendulum p;
+    lo_pendulum_default(&p);
+    p.gravity = 0;
+    p.damping = 0;
+    lo_dae dae;
+    int rc = lo_pendulum_dae(&p, &dae, err);
+    if (rc) return rc;
+    enum { N = 41 };
+    double t[N], x[N * 2], u[N];
+    if ((rc = lo_ocp_grid_uniform(0.0, 1.0, N, t, err))) return rc;
+    lo_ocp *ocp = NULL;
+    if ((rc = lo_ocp_create(&dae, N, t, LO_SCHEME_MIDPOINT, &ocp, err))) return rc;
+    int uvar = 2;
+    if (!rc) rc = lo_ocp_set_bounds(ocp, -1, uvar, -1.0, 1.0, err);
+    if (!rc) rc = lo_ocp_fix(ocp, 0, 0, 0.0, err);
+    if (!rc) rc = lo_ocp_fix(ocp, 0, 1, 0.0, err);
+    if (!rc) rc = lo_ocp_fix(ocp, N - 1, 0, 1.0, err);
+    if (!rc) rc = lo_ocp_fix(ocp, N - 1, 1, 0.0, err);
+    if (!rc) rc = lo_ocp_add_effort(ocp, "effort", 1.0, 1, &uvar, err);
+    if (rc < 0) {
+        lo_ocp_destroy(ocp);
+        return rc;
+    }
+    for (int k = 0; k < N; k++) {
+        x[2 * k] = t[k];
+        x[2 * k + 1] = 1.0;
+        u[k] = 0.0;
+    }
+    lo_ocp_guess g = {x, u, NULL, NULL, NULL};
+    lo_ocp_result r;
+    memset(&r, 0, sizeof r);
+    rc_->stage = "selftest";
+    stage_event(rc_);
+    rc = lo_ocp_solve(ocp, &job->solver, &g, on_iteration, rc_, NULL, &r, err);
+    lo_ocp_destroy(ocp);
+    if (rc) {
+        lo_ocp_result_cleanup(&r);
+        return rc;
+    }
+    double inertia = p.mass * p.length * p.length, maxerr = 0;
+    for (int k = 0; k < N; k++) {
+        double exact = 6.0 * (1.0 - 2.0 * r.t[k]) * inertia / p.tmax;
+        if (k > 0 && k < N - 1) maxerr = fmax(maxerr, fabs(r.u[k] - exact));
+    }
+    json_t *series = json_object(), *units = json_object();
+    add_series(series, units, "q/theta", "rad", jarray(r.x, N, 2));
+    add_series(series, units, "qdot/theta", "rad/s", jarray(r.x + 1, N, 2));
+    add_series(series, units, "u/torque", "-", jarray(r.u, N, 1));
+    const char *status = lo_ocp_status_name(r.status);
+    json_t *d = json_pack(
+        "{s:s,s:s,s:s,s:s,s:o,s:o,s:o,s:o,s:o,s:o,s:{s:f,s:s},s:{s:s,s:s,s:s}}", "format",
+        "landopt-result/1", "process", "selftest", "status", status, "message", r.message, "time",
+        jarray(r.t, N, 1), "series", series, "units", units, "objective", objective_json(&r),
+        "solver", solver_json(&r), "diagnosis", diagnosis_json(&r), "verification",
+        "max_u_error_vs_closed_form", maxerr, "problem",
+        "double integrator rest-to-rest, minimum effort, 41 nodes, midpoint", "provenance",
+        "landopt", lo_version(), "ipopt", lo_ipopt_version(), "problem", "testproblems.h pendulum");
+    lo_ocp_result_cleanup(&r);
+    if (!d) return lo_error_set(err, LO_ENOMEM, "", "out of memory");
+    lo_result_summarize(d, NULL);
+    *out = d;
+    return 0;
+}
+
+/* ------------------------------------------------------------------------------ the skier */
+
+typedef struct skier_run {
+    const lo_job *job;
+    lo_model_params *params;
+    lo_model *model;
+    lo_dae dae;
+    int n;
+    double *t;           /* [n] grid */
+    double *data;        /* [ntr * n] tracked data per node */
+    int ntr, trv[LO_NQ]; /* tracked variables (q indices) */
+    double trsig[LO_NQ];
+    lo_ocp *ocp;
+    int acl_term; /* index or -1 */
+    lo_knee_acl_ctx acl;
+    double *gx, *gu; /* [n * nx], [n * nu] guess */
+    double bw;       /* body weight [N] */
+} skier_run;
+
+static void skier_cleanup(skier_run *s)
+{
+    lo_ocp_destroy(s->ocp);
+    lo_model_destroy(s->model);
+    free(s->params);
+    free(s->t);
+    free(s->data);
+    free(s->gx);
+    free(s->gu);
+}
+
+/* Guess from the data: q spline, qdot its derivative, a = 0.05, lce of equilibrium. */
+static int guess_from_data(skier_run *s, lo_error *err)
+{
+    const lo_tracking *tr = s->job->tracking;
+    for (int k = 0; k < s->n; k++) {
+        double q[LO_NQ], qd[LO_NQ];
+        for (int i = 0; i < LO_NQ; i++) {
+            q[i] = qd[i] = 0.0;
+            lo_tracking_eval(tr, i, s->t[k], &q[i], &qd[i]);
+        }
+        int rc = lo_model_equilibrium_state(s->model, q, qd, NULL, LO_A_GUESS,
+                                            s->gx + (size_t)k * LO_NX);
+        if (rc)
+            return lo_error_set(err, LO_EINVAL, "/inputs/tracking",
+                                "no muscle equilibrium for the data's posture at t = %.4g s (%s): "
+                                "check the signals' units and signs",
+                                s->t[k], lo_error_message(rc));
+        for (int j = 0; j < LO_NU; j++)
+            s->gu[(size_t)k * LO_NU + j] = LO_A_GUESS;
+    }
+    return 0;
+}
+
+static void guess_from_traj(skier_run *s, const lo_result_traj *tr)
+{
+    for (int k = 0; k < s->n; k++)
+        lo_result_traj_eval(tr, s->t[k], s->gx + (size_t)k * LO_NX, s->gu + (size_t)k * LO_NU);
+}
+
+static int resolve(const lo_run_hooks *hooks, const lo_job *job, int kind, const char *id,
+                   const char *pointer, lo_result_traj *out, lo_error *err)
+{
+    json_t *doc = NULL;
+    if (kind == LO_SRC_RESULT) {
+        doc = json_incref(job->warm_result);
+    } else {
+        doc = hooks && hooks->resolve_result ? hooks->resolve_result(hooks->ctx, id) : NULL;
+        if (!doc)
+            return lo_error_set(err, LO_ENOTFOUND, pointer,
+                                "job '%s' has no result to start from (unknown, not finished, or "
+                                "failed)",
+                                id);
+    }
+    int rc = lo_result_read_trajectory(doc, pointer, out, err);
+    json_decref(doc);
+    return rc;
+}
+
+static int setup_skier(skier_run *s, const lo_job *job, lo_error *err)
+{
+    memset(s, 0, sizeof *s);
+    s->job = job;
+    s->acl_term = -1;
+    const lo_job_settings *js = &job->s;
+    s->params = malloc(sizeof *s->params);
+    if (!s->params) return lo_error_set(err, LO_ENOMEM, "", "out of memory");
+    int rc = apply_overrides(job->model, "/inputs/model", s->params, err);
+    if (rc) return rc;
+    lo_error e;
+    if ((rc = lo_model_create(s->params, &s->model, &e))) {
+        char p[LO_ERROR_POINTER_MAX + 16];
+        snprintf(p, sizeof p, "/inputs/model%s", e.pointer);
+        return lo_error_set(err, LO_EINVAL, p, "%s", e.text);
+    }
+    s->bw = lo_model_params_body_weight(s->params);
+    s->n = js->nodes;
+    s->t = malloc((size_t)s->n * sizeof(double));
+    s->gx = malloc((size_t)s->n * LO_NX * sizeof(double));
+    s->gu = malloc((size_t)s->n * LO_NU * sizeof(double));
+    s->data = malloc((size_t)s->n * LO_NQ * sizeof(double));
+    if (!s->t || !s->gx || !s->gu || !s->data)
+        return lo_error_set(err, LO_ENOMEM, "", "out of memory");
+    double ta = js->touchdown_s - 0.01, tb = js->touchdown_s + fmax(js->acl_window_s, 0.1);
+    if (ta < js->t0) ta = js->t0;
+    if (tb > js->t1) tb = js->t1;
+    if ((rc = lo_ocp_grid_refined(js->t0, js->t1, s->n, ta, tb, js->touchdown_refine, s->t, err)))
+        return rc;
+    if ((rc = lo_ocp_dae_from_model(s->model, &s->dae, err))) return rc;
+    if ((rc = lo_ocp_create(&s->dae, s->n, s->t, (enum lo_ocp_scheme)js->scheme, &s->ocp, err)))
+        return rc;
+    /* bounds */
+    for (int j = 0; j < LO_NU && !rc; j++)
+        rc = lo_ocp_set_bounds(s->ocp, -1, LO_NX + j, 0, 1, err);
+    for (int j = 0; j < LO_NMUS && !rc; j++)
+        rc = lo_ocp_set_bounds(s->ocp, -1, LO_X_A + j, 0, 1, err);
+    for (int j = 0; j < LO_NMUS && !rc; j++)
+        rc = lo_ocp_set_bounds(s->ocp, -1, LO_X_LCE + j, LO_LCE_MIN, LO_LCE_MAX, err);
+    if (rc) return rc;
+    /* tracking data per node */
+    for (int i = 0; i < LO_NQ; i++) {
+        if (job->sigma[i] <= 0 || !job->tracking->v[i]) continue;
+        s->trv[s->ntr] = LO_X_Q + i;
+        s->trsig[s->ntr] = job->sigma[i];
+        for (int k = 0; k < s->n; k++)
+            lo_tracking_eval(job->tracking, i, s->t[k], &s->data[(size_t)s->ntr * s->n + k], NULL);
+        s->ntr++;
+    }
+    int term = lo_ocp_add_tracking(s->ocp, "tracking", js->w_tracking, s->ntr, s->trv, s->data,
+                                   s->trsig, err);
+    if (term < 0) return term;
+    int av[LO_NMUS];
+    for (int j = 0; j < LO_NMUS; j++)
+        av[j] = LO_X_A + j;
+    if ((term = lo_ocp_add_effort(s->ocp, "effort", js->w_effort, LO_NMUS, av, err)) < 0)
+        return term;
+    int any_acl = 0;
+    for (int k = 0; k < job->nsweep; k++)
+        any_acl |= job->sweep[k] > 0;
+    if (any_acl) {
+        s->acl.model = s->model;
+        s->acl.c = js->acl_c;
+        s->acl_term = lo_ocp_add_node_cost(s->ocp, "acl", job->sweep[0], js->touchdown_s,
+                                           js->touchdown_s + js->acl_window_s, lo_knee_acl_cost,
+                                           &s->acl, err);
+        if (s->acl_term < 0) return s->acl_term;
+    }
+    if (js->w_reg > 0 && (term = lo_ocp_add_regularization(s->ocp, "regularization", js->w_reg,
+                                                           LO_REG_DU, 0, NULL, err)) < 0)
+        return term;
+    /* eq. 3c: hip position at the first node = data */
+    if (js->initial_hip) {
+        double v;
+        lo_tracking_eval(job->tracking, LO_Q_TRUNK_TX, s->t[0], &v, NULL);
+        if ((rc = lo_ocp_fix(s->ocp, 0, LO_X_Q + LO_Q_TRUNK_TX, v, err))) return rc;
+        lo_tracking_eval(job->tracking, LO_Q_TRUNK_TY, s->t[0], &v, NULL);
+        if ((rc = lo_ocp_fix(s->ocp, 0, LO_X_Q + LO_Q_TRUNK_TY, v, err))) return rc;
+    }
+    return 0;
+}
+
+static int fix_posture(skier_run *s, const double *q, lo_error *err)
+{
+    for (int i = 0; i < LO_NQ; i++) {
+        int rc = lo_ocp_fix(s->ocp, 0, LO_X_Q + i, q[i], err);
+        if (rc) return rc;
+        s->gx[i] = q[i]; /* the guess must agree with fixed values */
+    }
+    return 0;
+}
+
+static void collect_estimate(const lo_param_info *info, void *ctx)
+{
+    json_array_append_new((json_t *)ctx, json_string(info->name));
+}
+
+/* The document of one stage from the solver's result. */
+static json_t *stage_document(skier_run *s, const lo_ocp_result *r, const char *name, double weight)
+{
+    const lo_job *job = s->job;
+    const int n = r->n;
+    const lo_model_params *p = s->params;
+    json_t *series = json_object(), *units = json_object();
+    char nm[96];
+    for (int v = 0; v < LO_NX; v++) {
+        const char *sn = lo_state_name(v);
+        const char *unit = v < LO_X_QD ? lo_coord_unit(v)
+                           : v < LO_X_A
+                               ? (!strcmp(lo_coord_unit(v - LO_X_QD), "m") ? "m/s" : "rad/s")
+                           : v < LO_X_LCE ? "-"
+                                          : "Lceopt";
+        add_series(series, units, sn, unit, jarray(r->x + v, n, LO_NX));
+    }
+    for (int j = 0; j < LO_NU; j++) {
+        snprintf(nm, sizeof nm, "u/%s", lo_muscle_name(j));
+        add_series(series, units, nm, "-", jarray(r->u + j, n, LO_NU));
+    }
+    /* per-node outputs */
+    enum { NMF = LO_NMUS, NMOM = 6, NSNOW = 6, NKNEE = 20, NANG = 7 };
+    int ncols = NMF + NMOM + NSNOW + NKNEE + NANG;
+    double *o = calloc((size_t)ncols * n, sizeof(double));
+    json_t *stick = json_array();
+    static const int mom_coord[NMOM] = {LO_Q_HIP_R, LO_Q_KNEE_R, LO_Q_ANKLE_R,
+                                        LO_Q_HIP_L, LO_Q_KNEE_L, LO_Q_ANKLE_L};
+    static const char *const mom_name[NMOM] = {"hip_r", "knee_r", "ankle_r",
+                                               "hip_l", "knee_l", "ankle_l"};
+    lo_model_outputs *out = malloc(sizeof *out);
+    for (int k = 0; o && out && k < n; k++) {
+        const double *x = r->x + (size_t)k * LO_NX, *xd = r->xdot + (size_t)k * LO_NX;
+        double *row = o + (size_t)k * ncols;
+        for (int c = 0; c < ncols; c++)
+            row[c] = NAN;
+        if (lo_model_outputs_eval(s->model, x, xd, out) == 0) {
+            for (int j = 0; j < NMF; j++)
+                row[j] = out->muscle_force[j];
+            for (int j = 0; j < NMOM; j++)
+                row[NMF + j] = out->net_moment[mom_coord[j]] *
+                               lo_model_paper_moment_sign(mom_coord[j]) / p->body_mass;
+            double *sn = row + NMF + NMOM;
+            sn[0] = out->snow_force[0][1] / s->bw;
+            sn[1] = out->snow_force[1][1] / s->bw;
+            sn[2] = sn[0] + sn[1];
+            sn[3] = out->snow_force[0][0] / s->bw;
+            sn[4] = out->snow_force[1][0] / s->bw;
+            sn[5] = sn[3] + sn[4];
+            json_t *pts = json_array();
+            for (int b = 0; b < LO_NBODY; b++)
+                for (int e = 0; e < 2; e++)
+                    json_array_append_new(pts, json_pack("[o,o]", jnum(out->body_points[b][e][0]),
+                                                         jnum(out->body_points[b][e][1])));
+            json_array_append_new(stick, pts);
+        } else {
+            json_array_append_new(stick, json_array());
+        }
+        for (int sd = 0; sd < 2; sd++) {
+            lo_knee_loads l;
+            double *kn = row + NMF + NMOM + NSNOW + sd * 10;
+            if (lo_knee_eval_jac(s->model, (enum lo_side)sd, x, xd, &l, NULL, NULL) == 0) {
+                double v[5] = {l.fax, l.fap, l.ftf, l.flig, l.f_acl};
+                for (int c = 0; c < 5; c++)
+                    kn[c] = v[c], kn[5 + c] = v[c] / s->bw;
+            }
+        }
+        const double *q = x + LO_X_Q;
+        double *an = row + NMF + NMOM + NSNOW + NKNEE;
+        an[0] = (-q[LO_Q_TRUNK_TILT] + p->slope) * 180.0 / LO_PI;
+        an[1] = q[LO_Q_HIP_R] * 180.0 / LO_PI;
+        an[2] = -q[LO_Q_KNEE_R] * 180.0 / LO_PI;
+        an[3] = q[LO_Q_ANKLE_R] * 180.0 / LO_PI;
+        an[4] = q[LO_Q_HIP_L] * 180.0 / LO_PI;
+        an[5] = -q[LO_Q_KNEE_L] * 180.0 / LO_PI;
+        an[6] = q[LO_Q_ANKLE_L] * 180.0 / LO_PI;
+    }
+    free(out);
+    if (o) {
+        for (int j = 0; j < NMF; j++) {
+            snprintf(nm, sizeof nm, "muscle_force/%s", lo_muscle_name(j));
+            add_series(series, units, nm, "N", jarray(o + j, n, ncols));
+        }
+        for (int j = 0; j < NMOM; j++) {
+            snprintf(nm, sizeof nm, "moment/%s_nm_per_kg", mom_name[j]);
+            add_series(series, units, nm, "N m/kg", jarray(o + NMF + j, n, ncols));
+        }
+        static const char *const snow[NSNOW] = {"snow/r_normal_bw",     "snow/l_normal_bw",
+                                                "snow/total_normal_bw", "snow/r_tangential_bw",
+                                                "snow/l_tangential_bw", "snow/total_tangential_bw"};
+        for (int j = 0; j < NSNOW; j++)
+            add_series(series, units, snow[j], "BW", jarray(o + NMF + NMOM + j, n, ncols));
+        static const char *const kq[5] = {"Fax", "Fap", "Ftf", "Flig", "F_acl"};
+        for (int sd = 0; sd < 2; sd++)
+            for (int c = 0; c < 10; c++) {
+                snprintf(nm, sizeof nm, "knee_%s/%s_%s", sd ? "l" : "r", kq[c % 5],
+                         c < 5 ? "n" : "bw");
+                add_series(series, units, nm, c < 5 ? "N" : "BW",
+                           jarray(o + NMF + NMOM + NSNOW + sd * 10 + c, n, ncols));
+            }
+        static const char *const ang[NANG] = {
+            "angle/trunk_lean_deg",           "angle/hip_flexion_r_deg", "angle/knee_flexion_r_deg",
+            "angle/ankle_dorsiflexion_r_deg", "angle/hip_flexion_l_deg", "angle/knee_flexion_l_deg",
+            "angle/ankle_dorsiflexion_l_deg"};
+        for (int j = 0; j < NANG; j++)
+            add_series(series, units, ang[j], "deg",
+                       jarray(o + NMF + NMOM + NSNOW + NKNEE + j, n, ncols));
+        free(o);
+    }
+    /* the data on the grid */
+    for (int i = 0; i < LO_NQ; i++) {
+        if (!job->tracking->v[i]) continue;
+        json_t *a = json_array();
+        for (int k = 0; k < n; k++) {
+            double v;
+            lo_tracking_eval(job->tracking, i, r->t[k], &v, NULL);
+            json_array_append_new(a, jnum(v));
+        }
+        snprintf(nm, sizeof nm, "data/%s", lo_coord_name(i));
+        add_series(series, units, nm, lo_coord_unit(i), a);
+    }
+
+    /* verification: forward simulation of the optimal excitations */
+    json_t *ver = json_object();
+    int nsim = (n - 1) * LO_VERIFY_SUBSTEPS + 1;
+    double *ts = malloc((size_t)nsim * sizeof(double));
+    double *us = malloc((size_t)nsim * LO_NU * sizeof(double));
+    double *xs = malloc((size_t)nsim * LO_NX * sizeof(double));
+    if (ts && us && xs) {
+        for (int i = 0; i < n - 1; i++)
+            for (int sub = 0; sub < LO_VERIFY_SUBSTEPS; sub++) {
+                int k = i * LO_VERIFY_SUBSTEPS + sub;
+                ts[k] = r->t[i] + (r->t[i + 1] - r->t[i]) * sub / LO_VERIFY_SUBSTEPS;
+                /* u of interval i+1 (backward Euler: u_{i+1} acts on (t_i, t_{i+1}]) */
+                memcpy(us + (size_t)(k + 1) * LO_NU, r->u + (size_t)(i + 1) * LO_NU,
+                       LO_NU * sizeof(double));
+            }
+        ts[nsim - 1] = r->t[n - 1];
+        memcpy(us, r->u, LO_NU * sizeof(double));
+        lo_error se;
+        lo_error_clear(&se);
+        double t0 = now_s();
+        int rc = lo_model_simulate(s->model, r->x, ts, nsim, us, xs, &se);
+        double qang = 0, qpos = 0, tq = 0;
+        int reached = 0;
+        for (int i = 0; i < n; i++) {
+            const double *xc = r->x + (size_t)i * LO_NX;
+            const double *xv = xs + (size_t)i * LO_VERIFY_SUBSTEPS * LO_NX;
+            if (rc && se.code && i > 0) break; /* only up to where the simulation got */
+            reached = i;
+            for (int c = 0; c < LO_JOB_NBODY; c++) {
+                int q = lo_job_body_coords[c];
+                double d = fabs(xv[q] - xc[q]);
+                if (q == LO_Q_TRUNK_TX || q == LO_Q_TRUNK_TY) {
+                    qpos = fmax(qpos, d);
+                } else if (d > qang) {
+                    qang = d;
+                    tq = r->t[i];
+                }
+            }
+        }
+        json_object_set_new(ver, "method",
+                            json_string("lo_model_simulate: backward Euler with Newton/KLU, 4 "
+                                        "substeps per interval, the optimal excitations held "
+                                        "per interval, from the optimal first state"));
+        json_object_set_new(ver, "max_q_drift_deg", json_real(qang * 180.0 / LO_PI));
+        json_object_set_new(ver, "max_q_drift_time_s", json_real(tq));
+        json_object_set_new(ver, "max_trunk_drift_m", json_real(qpos));
+        json_object_set_new(ver, "simulate_s", json_real(now_s() - t0));
+        json_object_set_new(ver, "completed", json_boolean(rc == 0));
+        if (rc) {
+            json_object_set_new(ver, "message", json_string(se.text));
+            json_object_set_new(ver, "compared_until_s", json_real(r->t[reached]));
+        }
+    }
+    free(ts);
+    free(us);
+    free(xs);
+
+    /* provenance */
+    char mh[17], dh[17];
+    lo_model_params_hash(p, mh);
+    snprintf(dh, sizeof dh, "%016llx", (unsigned long long)job->tracking->hash);
+    json_t *est = json_array();
+    lo_model_params_estimates(collect_estimate, est);
+    int nkp;
+    const lo_knee_provenance_entry *kp = lo_knee_provenance(&nkp);
+    for (int k = 0; k < nkp; k++)
+        if (strchr(kp[k].tag, 'E')) json_array_append_new(est, json_string(kp[k].name));
+    json_t *prov = json_pack("{s:s,s:s,s:s,s:s,s:s,s:s,s:{s:f,s:f,s:i,s:s,s:f},s:O,s:o}", "landopt",
+                             lo_version(), "ipopt", lo_ipopt_version(), "model_hash", mh,
+                             "model_file", g_model_file, "data_hash", dh, "data_origin",
+                             job->tracking->origin, "grid", "t0", job->s.t0, "t1", job->s.t1,
+                             "nodes", n, "scheme", job->s.scheme ? "midpoint" : "backward_euler",
+                             "touchdown_refine", job->s.touchdown_refine, "options",
+                             job->options ? job->options : json_null(), "estimates", est);
+
+    json_t *d = json_object();
+    json_object_set_new(d, "format", json_string("landopt-result/1"));
+    json_object_set_new(d, "process", json_string(job->process));
+    json_object_set_new(d, "name", json_string(name));
+    json_object_set_new(d, "weight", json_real(weight));
+    json_object_set_new(d, "status", json_string(lo_ocp_status_name(r->status)));
+    json_object_set_new(d, "message", json_string(r->message));
+    json_object_set_new(d, "time", jarray(r->t, n, 1));
+    json_object_set_new(d, "series", series);
+    json_object_set_new(d, "units", units);
+    json_object_set_new(d, "stick", stick);
+    json_object_set_new(d, "objective", objective_json(r));
+    json_object_set_new(d, "solver", solver_json(r));
+    json_object_set_new(d, "diagnosis", diagnosis_json(r));
+    json_object_set_new(d, "verification", ver);
+    json_object_set_new(d, "provenance", prov);
+    lo_result_summarize(d, NULL);
+    json_object_set_new(json_object_get(d, "summary"), "touchdown_s",
+                        json_real(job->s.touchdown_s));
+    return d;
+}
+
+/* ------------------------------------------------------------------------------- the job */
+
+static const char *stage_name(const lo_job *job, int k, char *buf, size_t len)
+{
+    if (!strcmp(job->process, "track")) return "baseline";
+    if (!strcmp(job->process, "minimize_acl")) return "minimize_acl";
+    if (!strcmp(job->process, "study")) return k == 0 ? "baseline" : "minimize_acl";
+    snprintf(buf, len, "w=%g", job->sweep[k]);
+    return buf;
+}
+
+static int ok_status(int st)
+{
+    return st == LO_OCP_OPTIMAL || st == LO_OCP_ACCEPTABLE;
+}
+
+static json_t *comparison(json_t *stages)
+{
+    json_t *rows = json_array();
+    int iters = 0;
+    double secs = 0;
+    const char *status = "optimal";
+    for (size_t k = 0; k < json_array_size(stages); k++) {
+        json_t *st = json_array_get(stages, k), *sm = json_object_get(st, "summary");
+        json_t *row =
+            json_pack("{s:O,s:O,s:O}", "name", json_object_get(st, "name"), "weight",
+                      json_object_get(st, "weight"), "status", json_object_get(st, "status"));
+        static const char *const keys[] = {"peak_acl_bw",     "peak_acl_time_s", "peak_grf_bw",
+                                           "peak_grf_time_s", "rmsd_deg",        "rmsd_m",
+                                           "iterations",      "solve_seconds"};
+        for (int j = 0; j < 8; j++) {
+            json_t *v = json_object_get(sm, keys[j]);
+            if (v) json_object_set(row, keys[j], v);
+        }
+        iters += (int)json_integer_value(json_object_get(sm, "iterations"));
+        secs += json_number_value(json_object_get(sm, "solve_seconds"));
+        const char *s = json_string_value(json_object_get(st, "status"));
+        if (s && strcmp(s, "optimal") && !strcmp(status, "optimal")) status = s;
+        json_array_append_new(rows, row);
+    }
+    return json_pack("{s:s,s:o,s:i,s:f}", "status", status, "stages", rows, "iterations", iters,
+                     "solve_seconds", secs);
+}
+
+int lo_job_run(const lo_job *job, const lo_run_hooks *hooks, json_t **result, lo_error *err)
+{
+    *result = NULL;
+    run_ctx rc_ = {hooks, "", 0, 1, now_s(), 0};
+    if (!strcmp(job->process, "selftest")) return run_selftest(job, &rc_, result, err);
+
+    skier_run s;
+    int rc = setup_skier(&s, job, err);
+    lo_result_traj warm;
+    memset(&warm, 0, sizeof warm);
+    double posture[LO_NQ];
+    int have_posture = 0;
+    if (!rc && job->warm_kind != LO_SRC_NONE)
+        rc = resolve(hooks, job, job->warm_kind, job->warm_job, "/inputs/warm_start", &warm, err);
+    if (!rc) {
+        if (warm.n)
+            guess_from_traj(&s, &warm);
+        else
+            rc = guess_from_data(&s, err);
+    }
+    if (!rc && job->posture_kind == LO_SRC_Q) {
+        memcpy(posture, job->posture_q, sizeof posture);
+        have_posture = 1;
+    } else if (!rc && job->posture_kind == LO_SRC_WARM && warm.n) {
+        memcpy(posture, warm.x, sizeof posture);
+        have_posture = 1;
+    } else if (!rc && job->posture_kind == LO_SRC_JOB) {
+        lo_result_traj pt;
+        rc = resolve(hooks, job, LO_SRC_JOB, job->posture_job,
+                     "/inputs/constraints/initial_posture/job", &pt, err);
+        if (!rc) {
+            memcpy(posture, pt.x, sizeof posture);
+            have_posture = 1;
+        }
+        lo_result_traj_cleanup(&pt);
+    }
+    lo_result_traj_cleanup(&warm);
+    if (!rc && have_posture) rc = fix_posture(&s, posture, err);
+    if (rc) {
+        skier_cleanup(&s);
+        return rc;
+    }
+
+    json_t *stages = json_array();
+    rc_.stage_count = job->nsweep;
+    lo_ocp_result r;
+    memset(&r, 0, sizeof r);
+    for (int k = 0; k < job->nsweep; k++) {
+        char nb[48];
+        rc_.stage = stage_name(job, k, nb, sizeof nb);
+        rc_.stage_index = k;
+        stage_event(&rc_);
+        if (s.acl_term >= 0 && (rc = lo_ocp_set_weight(s.ocp, s.acl_term, job->sweep[k], err)))
+            break;
+        if (k > 0) {
+            /* start from the neighbour; later stages hold the first stage's posture unless the
+             * job says which posture to hold */
+            memcpy(s.gx, r.x, (size_t)s.n * LO_NX * sizeof(double));
+            memcpy(s.gu, r.u, (size_t)s.n * LO_NU * sizeof(double));
+            if (!have_posture && job->posture_kind == LO_SRC_NONE && k == 1) {
+                memcpy(posture, r.x, sizeof posture);
+                have_posture = 1;
+                if ((rc = fix_posture(&s, posture, err))) break;
+            }
+        }
+        lo_ocp_result_cleanup(&r);
+        lo_ocp_guess g = {s.gx, s.gu, NULL, NULL, NULL};
+        if ((rc = lo_ocp_solve(s.ocp, &job->solver, &g, on_iteration, &rc_, NULL, &r, err))) break;
+        if (rc_.cancelled) r.status = LO_OCP_CANCELLED;
+        json_array_append_new(stages, stage_document(&s, &r, rc_.stage, job->sweep[k]));
+        if (!ok_status(r.status)) break;
+    }
+    lo_ocp_result_cleanup(&r);
+    skier_cleanup(&s);
+    if (rc) {
+        json_decref(stages);
+        return rc;
+    }
+    if (strcmp(job->process, "sweep") && strcmp(job->process, "study")) {
+        *result = json_incref(json_array_get(stages, 0));
+        json_decref(stages);
+    } else {
+        json_t *last = json_array_get(stages, json_array_size(stages) - 1);
+        json_t *cmp = comparison(stages);
+        const char *status = json_string_value(json_object_get(cmp, "status"));
+        if ((int)json_array_size(stages) < job->nsweep && !strcmp(status, "optimal"))
+            status = "failed";
+        *result = json_pack("{s:s,s:s,s:s,s:O,s:o,s:o,s:O}", "format", "landopt-result/1",
+                            "process", job->process, "status", status, "message",
+                            json_object_get(last, "message"), "stages", stages, "summary", cmp,
+                            "provenance", json_object_get(last, "provenance"));
+    }
+    if (!*result) return lo_error_set(err, LO_ENOMEM, "", "out of memory");
+    return 0;
+}
