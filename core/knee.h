@@ -34,17 +34,23 @@
  *   F_ACL = softplus(F_ACL_linear) = (z + sqrt(z^2 + eps^2)) / 2, eps = acl_smooth
  *
  * How eq. 7' maps to the printed eq. 7, Fap = Ftf sin phi_tf + Fq sin phi_q - Fh sin phi_h +
- * Fg sin phi_g + Flig: the printed equation is the xhat component of the sum above when its Fap
- * is F_J . xhat (the anterior force of the femur on the tibia, = -Fap here) and its Flig is the
- * ligaments' force on the tibia, anterior positive (= -Flig here). That printed Flig is negative
- * when the ACL is taut, so it cannot be the argument of the printed eq. 8: Markolf's F100 is the
- * ACL force under a 100 N anterior drawer, where the ligaments pull the tibia back by 100 N. Eq.
- * 8 needs the drawer load, which is our Flig = -(printed Flig). With these definitions (and only
- * with them, among the sign choices that keep eq. 6 as printed) the model shows what the paper
- * and the ACL literature state: quadriceps pull at small flexion (phi_q > 0) loads the ACL,
- * hamstring pull unloads it, compression with a posterior tibial slope loads it, and an anterior
- * push on the lower leg (Markolf's test: Flig = 100 N, F_ACL = F100) loads it.
- * Eq. 6 is printed exactly: Fax (compression positive) is the sum of the axial components.
+ * Fg sin phi_g + Flig. The printed equation is exactly the xhat component of the sum above if its
+ * Fap is F_J . xhat (the anterior force of the femur on the tibia, = -Fap here) and its Flig is
+ * the ligaments' force on the tibia, anterior positive (= -Flig here). But that printed Flig is
+ * negative when the ACL is taut, so it cannot be the argument of the printed eq. 8: Markolf's
+ * F100 is the ACL force under a 100 N anterior drawer, where the ligaments pull the tibia back by
+ * 100 N, and eq. 8 with the printed Flig = -100 N would give F0 - (F100 - F0) instead of F100.
+ * The two equations are consistent only with one sign flipped, and the physics decides which:
+ * eq. 8 needs the drawer load, Flig here = -(printed Flig). So eq. 7' is the printed eq. 7 with
+ * Fap -> -Fap and Flig -> -Flig; equivalently Flig = A - F_J . xhat with A the muscle and
+ * contact terms. The sign of the reported Fap is then a free choice, made so that (Fap, Fax) are
+ * both components of -F_J (the load the lower leg puts on the knee) and both are positive in the
+ * ACL-relevant sense, compression and anterior shear. The consequences, pinned by
+ * tests/unit/test_knee_eqs.c and test_knee_model.c: quadriceps pull at small flexion
+ * (phi_q > 0) loads the ACL, hamstring pull unloads it, compression with the posterior tibial
+ * slope loads it (Flig = Fax tan phi_tf), an anterior push on the lower leg loads it (Markolf's
+ * test: Fap = Flig = 100 N gives F_ACL_linear = F100), a posterior push (e.g. snow friction on a
+ * ski sliding forwards under a vertical shank) unloads it. Eq. 6 is used as printed.
  *
  * Ftf from eq. 6 is not clamped (a negative value would mean the muscles cannot balance a
  * tensile joint load; the caller can see it). The ACL cannot push: F_ACL_linear < 0 (posterior
