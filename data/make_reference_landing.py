@@ -1,0 +1,396 @@
+#!/usr/bin/env python3
+"""make_reference_landing.py: builds landopt's reference landing (data/reference_landing.*).
+
+The tracking data of Heinrich et al. (2020) (a World Cup downhill skier's safe landing, Nachbauer
+et al. 1996) are not public. This script constructs a plausible landing for the same situation
+from the published numbers, in the model's frame and sign conventions (core/model.h):
+slope-aligned frame, x down the landing slope, y normal to it, snow at y = 0; trunk_tx/trunk_ty
+the hip position [m]; trunk_tilt ccw positive (backwards) from the slope normal; hip_flexion > 0
+in flexion, knee_angle < 0 in flexion, ankle_angle > 0 in dorsiflexion. Angles are written in
+degrees. Time 0 is the touchdown of the right ski (the first contact); the window is the paper's,
+t0 = -0.1 s to t1 = 0.27 s (peak knee flexion).
+
+How it is built (data/README.md says the same in prose, with every number's source):
+
+1. The hip path normal to the slope, trunk_ty(t). In flight (t < 0) it is ballistic in the slope
+   frame, y'' = -g cos(slope), and reaches the snow with the normal velocity of the paper's
+   equivalent landing height, v = sqrt(2 g 1.29 m) = 5.03 m/s. After touchdown the hip
+   decelerates under a normal-force profile n(t) [BW] = P * (t/tp) exp(1 - t/tp) + Q * s(t)
+   (an impact peak at tp = 33 ms, the paper's time of peak GRF, plus a plateau s(t) rising over
+   80 ms); y'' = g (n - cos(slope)). P and Q are not chosen: they are solved so that (a) the hip
+   is at the height the paper's posture at 33 ms puts it with the right ski flat on the snow,
+   and (b) the normal velocity is zero at t1 = 0.27 s (peak knee flexion, the lowest point).
+2. The right leg after touchdown: knee flexion and the ski's pitch (rotation of the foot and ski
+   from the slope, tip up > 0) are prescribed as cubic Hermite curves through the touchdown
+   posture (estimates within the ranges of shared/reference/acl_and_ski_parameters.md section 4),
+   the paper's posture at 33 ms, and a peak at 0.27 s. The thigh's absolute angle then follows
+   from the contact closure: the lowest point of the (rigid, for this purpose) ski touches y = 0,
+   hip height = L_thigh cos(thigh) + L_shank cos(shank) + ankle height over the contact point.
+   Hip flexion = thigh - trunk_tilt, ankle = ski pitch - shank angle. The right ski lands tail
+   first (4 deg tip up) and is flat at 30 ms (the "slap" that gives the impact peak).
+3. The left leg the same way from its own touchdown at 15 ms, more flexed, its ski 2 deg tip down
+   flattening by 80 ms (the paper's left-leg angles at 33 ms, with the common trunk and hip, only
+   close if the left ski is tipped ~1.3 deg down then).
+4. Before each touchdown the leg's angles continue linearly backwards from the touchdown posture
+   with small pre-landing rates (the legs reach for the snow); the ski is above the snow there
+   (checked). The joint rates change abruptly at touchdown, as they do at an impact.
+5. trunk_tilt is a Hermite curve through the paper's trunk lean at 33 ms (54.9 deg to the
+   vertical = 54.9 - slope deg forward of the slope normal) and estimates before and after.
+6. trunk_tx: 25 m/s along the slope at touchdown (approach speed 20-30 m/s), gravity along the
+   slope, Coulomb friction mu = 0.05 times the normal force n(t) after touchdown.
+7. Measurement noise: zero-mean Gaussian, independent per sample, with the standard deviations
+   SIGMA below (angles: the paper's residual-analysis range 2.5-5.0 deg; trunk position: an
+   estimate), drawn from Python's Mersenne Twister with a fixed seed, so the files are
+   byte-for-byte reproducible. --noise 0 writes the underlying noise-free landing.
+
+Run: python3 data/make_reference_landing.py [--outdir DIR] [--noise SCALE] [--summary]
+Writes DIR/reference_landing.csv, .mot and .json, and reference_landing_sigma.json (the noise
+levels as a job's "sigma" member); default DIR: this script's directory.
+Python 3 standard library only.
+"""
+import argparse
+import json
+import math
+import os
+import random
+import sys
+
+# --- published numbers (Heinrich et al. 2020; shared/reference/acl_and_ski_parameters.md s. 4) --
+G = 9.81                 # gravity [m/s^2]
+LANDING_HEIGHT = 1.29    # equivalent landing height [m] (paper, section 3.1)
+T0, T1 = -0.1, 0.27      # window [s]: 0.1 s before touchdown to peak knee flexion (paper, 2.2)
+T_PEAK = 0.033           # time of peak GRF and peak right ACL force after touchdown [s]
+PEAK_GRF_BW = 6.92       # peak normal ground reaction force [BW] (paper, section 3.1)
+# posture at T_PEAK (paper, section 3.1), degrees, paper conventions (flexion/dorsiflexion > 0)
+TRUNK_LEAN_VERTICAL = 54.9
+POSTURE_R = {"hip": 58.4, "knee": 40.1, "ankle": 10.3}
+POSTURE_L = {"hip": 61.5, "knee": 47.3, "ankle": 13.1}
+
+# --- model geometry (core/model_params.c defaults; keep in step) ---------------------------------
+SLOPE_DEG = 26.0         # landing slope [deg]; must equal the model's default slope parameter
+BODY_HEIGHT = 1.80       # body height [m]; gait2d segment lengths are scaled by height / 1.8
+L_THIGH = 0.4410 * BODY_HEIGHT / 1.8   # [m] gait2d
+L_SHANK = 0.4428 * BODY_HEIGHT / 1.8   # [m] gait2d
+ANKLE_HEIGHT = 0.15      # ankle joint above the ski base (foot + boot sole + plate + ski) [m]
+SKI_LENGTH = 2.11        # [m] (paper)
+SKI_CENTER_X = 0.06      # ski midpoint ahead of the ankle [m] (model_params.c ski.center_x)
+ANKLE_TO_TAIL = SKI_LENGTH / 2 + SKI_CENTER_X   # along the ski, ankle to tail [m]
+ANKLE_TO_TIP = SKI_LENGTH / 2 - SKI_CENTER_X    # ankle to tip [m]
+
+# --- estimates for the parts the paper does not give (README: "estimates") -----------------------
+V_ALONG = 25.0           # speed along the slope at touchdown [m/s] (20-30 m/s)
+MU = 0.05                # ski-snow friction coefficient
+T_LEFT = 0.015           # left ski touchdown [s]
+# Hermite knots (t [s], value [deg], slope [deg/s]) after touchdown; before touchdown the angle
+# continues linearly backwards with the slope PRE_RATE_* from its touchdown value.
+THIGH_TD_R = 22.0        # right thigh angle from the slope normal at touchdown [deg]
+KNEE_R = [(0.0, 30.0, 300.0), (T_PEAK, POSTURE_R["knee"], 900.0), (0.10, 72.0, 300.0),
+          (T1, 95.0, 0.0), (T1 + 0.1, 93.0, -20.0)]
+T_FLAT_R = 0.033         # the right ski, landing tail first, is flat from this time [s]
+KNEE_L = [(T_LEFT, 35.0, 300.0), (T_PEAK, POSTURE_L["knee"], 700.0), (0.10, 77.0, 280.0),
+          (T1, 96.0, 0.0), (T1 + 0.1, 94.0, -20.0)]
+PITCH_L = [(T_LEFT, 3.5, -200.0), (T_PEAK, 1.2, -60.0), (0.080, 0.0, 0.0), (T1 + 0.1, 0.0, 0.0)]
+PRE_RATE_KNEE = -50.0    # knee flexion rate before touchdown [deg/s] (extending towards the snow)
+PRE_RATE_THIGH = -40.0   # thigh angle rate before touchdown [deg/s] (ankle nearly constant)
+PRE_RATE_PITCH = 0.0     # ski pitch rate before touchdown [deg/s]
+TILT = [(-0.2, -22.0, -40.0), (0.0, -26.5, -60.0), (T_PEAK, None, -60.0), (0.15, -33.0, -40.0),
+        (T1, -36.0, -10.0), (T1 + 0.1, -36.5, 0.0)]   # None: from the paper's trunk lean
+IMPACT_TP = T_PEAK       # impact-peak time of the normal-force profile [s]
+IMPACT_K_RISE = 1.0      # shape of the impact peak: (r e^(1-r))^k, r = t / IMPACT_TP, with
+IMPACT_K_DECAY = 4.0     # k = RISE before and DECAY after the peak (a fast rise, a faster decay)
+PLATEAU_RISE = 0.08      # rise time of the plateau [s]
+
+# --- measurement noise (standard deviations; also the tracking sigma_i) --------------------------
+SIGNALS = ["trunk_tx", "trunk_ty", "trunk_tilt", "hip_flexion_r", "knee_angle_r", "ankle_angle_r",
+           "hip_flexion_l", "knee_angle_l", "ankle_angle_l"]
+SIGMA = {"trunk_tx": 0.03, "trunk_ty": 0.02, "trunk_tilt": 2.5, "hip_flexion_r": 3.5,
+         "knee_angle_r": 3.0, "ankle_angle_r": 5.0, "hip_flexion_l": 3.5, "knee_angle_l": 3.0,
+         "ankle_angle_l": 5.0}
+SEED = 20201113          # the paper's online publication date
+RATE_HZ = 200.0
+
+
+def hermite(knots, t):
+    """Piecewise cubic Hermite through (t, value, slope) knots; linear beyond the ends."""
+    if t <= knots[0][0]:
+        return knots[0][1] + knots[0][2] * (t - knots[0][0])
+    if t >= knots[-1][0]:
+        return knots[-1][1] + knots[-1][2] * (t - knots[-1][0])
+    for (ta, ya, da), (tb, yb, db) in zip(knots, knots[1:]):
+        if ta <= t <= tb and tb > ta:
+            h = tb - ta
+            s = (t - ta) / h
+            h00 = 2 * s**3 - 3 * s**2 + 1
+            h10 = s**3 - 2 * s**2 + s
+            h01 = -2 * s**3 + 3 * s**2
+            h11 = s**3 - s**2
+            return h00 * ya + h10 * h * da + h01 * yb + h11 * h * db
+    raise ValueError("unreachable")
+
+
+def rad(d):
+    return d * math.pi / 180.0
+
+
+def deg(r):
+    return r * 180.0 / math.pi
+
+
+def ankle_over_contact(pitch_deg):
+    """Height of the ankle above the lowest point of a rigid ski pitched by pitch (tip up > 0)."""
+    p = rad(pitch_deg)
+    tail = ANKLE_TO_TAIL * math.sin(p) + ANKLE_HEIGHT * math.cos(p)
+    tip = -ANKLE_TO_TIP * math.sin(p) + ANKLE_HEIGHT * math.cos(p)
+    return max(tail, tip)
+
+
+def leg_height(thigh_deg, knee_deg):
+    """Hip above the ankle, normal to the slope, for absolute thigh angle and knee flexion."""
+    return L_THIGH * math.cos(rad(thigh_deg)) + L_SHANK * math.cos(rad(thigh_deg - knee_deg))
+
+
+def solve_thigh(height, knee_deg):
+    """Absolute thigh angle (ccw from the slope normal, knee forward > 0) that puts the ankle
+    `height` below the hip; the branch with the knee forward of the hip. Bisection."""
+    lo, hi = knee_deg / 2.0, 120.0   # leg_height decreases on this interval
+    if leg_height(lo, knee_deg) < height:
+        raise ValueError("leg too short: height %.4f m at knee %.1f deg" % (height, knee_deg))
+    for _ in range(80):
+        mid = 0.5 * (lo + hi)
+        if leg_height(mid, knee_deg) > height:
+            lo = mid
+        else:
+            hi = mid
+    return 0.5 * (lo + hi)
+
+
+def tilt_knots(slope_deg):
+    tilt_peak = -(TRUNK_LEAN_VERTICAL - slope_deg)
+    return [(t, tilt_peak if v is None else v, d) for (t, v, d) in TILT]
+
+
+def normal_profile(t, P, Q):
+    """Normal force [BW] on the skier after touchdown (0 before)."""
+    if t < 0:
+        return 0.0
+    r = t / IMPACT_TP
+    impact = P * (r * math.exp(1.0 - r)) ** (IMPACT_K_RISE if r < 1.0 else IMPACT_K_DECAY)
+    s = min(t / PLATEAU_RISE, 1.0)
+    return impact + Q * (3 * s * s - 2 * s * s * s)
+
+
+class Landing:
+    def __init__(self, slope_deg):
+        self.slope = slope_deg
+        self.tilt = tilt_knots(slope_deg)
+        self.v0 = math.sqrt(2 * G * LANDING_HEIGHT)          # normal speed at touchdown [m/s]
+        # hip height at T_PEAK from the paper's posture and the right ski's pitch then; that
+        # pitch depends on the touchdown pitch, which depends on the touchdown height: iterate
+        thigh_p = hermite(self.tilt, T_PEAK) + POSTURE_R["hip"]
+        k0 = KNEE_R[0][1]
+        self.thigh0_r = THIGH_TD_R
+        self.pitch_r = self.knots_pitch_r(0.0)
+        for _ in range(50):
+            self.h_peak = leg_height(thigh_p, POSTURE_R["knee"]) + ankle_over_contact(
+                hermite(self.pitch_r, T_PEAK))
+            # touchdown height, impact and plateau from three linear conditions
+            self.h0, self.P, self.Q = self.solve_profile()
+            # the right ski's touchdown pitch (tail first) that puts the hip at h0 with the
+            # right leg's touchdown posture (knee KNEE_R[0], thigh THIGH_TD_R): bisection
+            lo, hi = 0.0, 15.0
+            for _ in range(80):
+                p0 = 0.5 * (lo + hi)
+                h = leg_height(THIGH_TD_R, k0) + ankle_over_contact(p0)
+                lo, hi = (p0, hi) if h < self.h0 else (lo, p0)
+            self.pitch0_r = 0.5 * (lo + hi)
+            self.pitch_r = self.knots_pitch_r(self.pitch0_r)
+
+    @staticmethod
+    def knots_pitch_r(p0):
+        """The right ski rotates at a constant rate from p0 to flat at T_FLAT_R, then stays flat
+        (knots of a piecewise-linear curve)."""
+        r = -p0 / T_FLAT_R
+        return [(0.0, p0, r), (T_FLAT_R, 0.0, r), (T_FLAT_R, 0.0, 0.0), (T1 + 0.1, 0.0, 0.0)]
+
+    def integrate(self, P, Q, t_end, dt=1e-5):
+        """Hip normal position and velocity after touchdown: y'' = g (n - cos slope)."""
+        y, v, t = self.h0, -self.v0, 0.0
+        c = math.cos(rad(self.slope))
+        out = [(0.0, y, v)]
+        n = int(round(t_end / dt))
+        for i in range(n):
+            a1 = G * (normal_profile(t, P, Q) - c)
+            a2 = G * (normal_profile(t + dt, P, Q) - c)
+            v_new = v + 0.5 * dt * (a1 + a2)
+            y += 0.5 * dt * (v + v_new)
+            v = v_new
+            t = (i + 1) * dt
+            out.append((t, y, v))
+        return out
+
+    def solve_profile(self):
+        """h0, P, Q such that y(T_PEAK) = h_peak, v(T1) = 0 and n(T_PEAK) = PEAK_GRF_BW (linear
+        in h0, P, Q: y depends on h0 only through its start)."""
+        def resid(P, Q):
+            save, self.h0 = getattr(self, "h0", 0.0), 0.0
+            tr = self.integrate(P, Q, T1, dt=1e-4)
+            self.h0 = save
+            ip = int(round(T_PEAK / 1e-4))
+            return tr[ip][1], tr[-1][2]
+        s_peak = normal_profile(T_PEAK, 0.0, 1.0)
+        r00, r10, r01 = resid(0.0, 0.0), resid(1.0, 0.0), resid(0.0, 1.0)
+        # v(T1) = c + a P + b Q = 0 with P = PEAK_GRF_BW - s_peak Q
+        a, b, c = r10[1] - r00[1], r01[1] - r00[1], r00[1]
+        Q = -(c + a * PEAK_GRF_BW) / (b - a * s_peak)
+        P = PEAK_GRF_BW - s_peak * Q
+        y = r00[0] + (r10[0] - r00[0]) * P + (r01[0] - r00[0]) * Q
+        return self.h_peak - y, P, Q
+
+    def build(self, times):
+        """Noise-free signals at the given times (dict name -> list; angles in degrees)."""
+        c, s = math.cos(rad(self.slope)), math.sin(rad(self.slope))
+        # hip normal path after touchdown on a fine grid, interpolated
+        dt = 1e-5
+        tr = self.integrate(self.P, self.Q, max(times) + 1e-3, dt)
+        sig = {k: [] for k in SIGNALS}
+        self.clear_r, self.clear_l, self.normal = [], [], []
+        # along-slope: x'' = g sin - mu g n after touchdown; integrate on the same fine grid
+        xs = [(0.0, 0.0, V_ALONG)]
+        x, vx = 0.0, V_ALONG
+        for i in range(len(tr) - 1):
+            t = tr[i][0]
+            a1 = G * (s - MU * normal_profile(t, self.P, self.Q))
+            a2 = G * (s - MU * normal_profile(t + dt, self.P, self.Q))
+            vn = vx + 0.5 * dt * (a1 + a2)
+            x += 0.5 * dt * (vx + vn)
+            vx = vn
+            xs.append((t + dt, x, vx))
+
+        def interp(table, t, col):
+            i = min(int(t / dt), len(table) - 2)
+            w = (t - table[i][0]) / dt
+            return table[i][col] * (1 - w) + table[i + 1][col] * w
+
+        # left leg: thigh at its touchdown from the closure with the hip height then
+        hL = interp(tr, T_LEFT, 1)
+        kL0, pL0 = KNEE_L[0][1], PITCH_L[0][1]
+        thigh0_l = solve_thigh(hL - ankle_over_contact(pL0), kL0)
+        for t in times:
+            if t < 0:
+                ty = self.h0 - self.v0 * t - 0.5 * G * c * t * t
+                tx = V_ALONG * t + 0.5 * G * s * t * t
+            else:
+                ty = interp(tr, t, 1)
+                tx = interp(xs, t, 1)
+            tilt = hermite(self.tilt, t)
+            legs = []
+            for side, knots_k, knots_p, t_td, thigh_td in (
+                    ("r", KNEE_R, self.pitch_r, 0.0, self.thigh0_r),
+                    ("l", KNEE_L, PITCH_L, T_LEFT, thigh0_l)):
+                if t >= t_td:
+                    knee = hermite(knots_k, t)
+                    pitch = hermite(knots_p, t)
+                    thigh = solve_thigh(ty - ankle_over_contact(pitch), knee)
+                else:
+                    knee = knots_k[0][1] + PRE_RATE_KNEE * (t - t_td)
+                    pitch = knots_p[0][1] + PRE_RATE_PITCH * (t - t_td)
+                    thigh = thigh_td + PRE_RATE_THIGH * (t - t_td)
+                shank = thigh - knee
+                clearance = ty - leg_height(thigh, knee) - ankle_over_contact(pitch)
+                legs.append((side, thigh - tilt, knee, pitch - shank, clearance))
+            sig["trunk_tx"].append(tx)
+            sig["trunk_ty"].append(ty)
+            sig["trunk_tilt"].append(tilt)
+            for side, hip, knee, ankle, clearance in legs:
+                sig["hip_flexion_" + side].append(hip)
+                sig["knee_angle_" + side].append(-knee)
+                sig["ankle_angle_" + side].append(ankle)
+            self.clear_r.append(legs[0][4])
+            self.clear_l.append(legs[1][4])
+            self.normal.append(normal_profile(t, self.P, self.Q))
+        return sig
+
+
+
+
+def write_files(outdir, times, sig, noise):
+    names = ["time"] + SIGNALS
+    units = ["s"] + ["m" if k in ("trunk_tx", "trunk_ty") else "deg" for k in SIGNALS]
+    rows = []
+    for i, t in enumerate(times):
+        row = ["%.3f" % t]
+        for k in SIGNALS:
+            row.append(("%.4f" if k in ("trunk_tx", "trunk_ty") else "%.3f") % sig[k][i])
+        rows.append(row)
+    note = ("constructed reference landing (not measured): see data/README.md; "
+            "make_reference_landing.py, noise scale %g, seed %d" % (noise, SEED))
+    with open(os.path.join(outdir, "reference_landing.csv"), "w", newline="\n") as f:
+        f.write("# " + note + "\n")
+        f.write(",".join(names) + "\n")
+        f.write(",".join(units) + "\n")
+        for row in rows:
+            f.write(",".join(row) + "\n")
+    with open(os.path.join(outdir, "reference_landing.mot"), "w", newline="\n") as f:
+        f.write("reference_landing\nversion=1\nnRows=%d\nnColumns=%d\ninDegrees=yes\n"
+                "endheader\n" % (len(rows), len(names)))
+        f.write("\t".join(names) + "\n")
+        for row in rows:
+            f.write("\t".join(row) + "\n")
+    doc = {"time": [float(r[0]) for r in rows],
+           "signals": {k: [float(r[1 + j]) for r in rows] for j, k in enumerate(SIGNALS)},
+           "angle_unit": "deg"}
+    with open(os.path.join(outdir, "reference_landing.json"), "w", newline="\n") as f:
+        json.dump(doc, f, separators=(",", ":"))
+        f.write("\n")
+    # the noise levels, as a job's "sigma" member (deg for angles, m for positions)
+    with open(os.path.join(outdir, "reference_landing_sigma.json"), "w", newline="\n") as f:
+        json.dump({k: SIGMA[k] for k in SIGNALS}, f, indent=1)
+        f.write("\n")
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    ap.add_argument("--outdir", default=os.path.dirname(os.path.abspath(__file__)))
+    ap.add_argument("--noise", type=float, default=1.0,
+                    help="noise scale: 1 = SIGMA (default), 0 = noise-free")
+    ap.add_argument("--slope", type=float, default=SLOPE_DEG, help="landing slope [deg]")
+    ap.add_argument("--summary", action="store_true", help="print the checks as JSON")
+    args = ap.parse_args()
+    n = int(round((T1 - T0) * RATE_HZ)) + 1
+    times = [round(T0 + i / RATE_HZ, 6) for i in range(n)]
+    land = Landing(args.slope)
+    clean = land.build(times)
+    rng = random.Random(SEED)
+    sig = {k: list(v) for k, v in clean.items()}
+    for i in range(n):
+        for k in SIGNALS:
+            sig[k][i] += args.noise * rng.gauss(0.0, SIGMA[k])
+    write_files(args.outdir, times, sig, args.noise)
+    if args.summary:
+        at = Landing(args.slope)
+        exact = at.build([T_PEAK])
+        ipk = max(range(n), key=lambda i: -clean["knee_angle_r"][i])
+        ipl = max(range(n), key=lambda i: -clean["knee_angle_l"][i])
+        summ = {
+            "slope_deg": args.slope, "impact_P_bw": land.P, "plateau_Q_bw": land.Q,
+            "normal_velocity_td_m_s": land.v0,
+            "equivalent_landing_height_m": land.v0 ** 2 / (2 * G),
+            "hip_height_td_m": land.h0, "hip_height_33ms_m": land.h_peak,
+            "right_ski_pitch_td_deg": land.pitch0_r,
+            "peak_normal_bw": max(land.normal),
+            "min_clearance_before_td_r_m": min(c for t, c in zip(times, land.clear_r) if t < 0),
+            "min_clearance_before_td_l_m": min(c for t, c in zip(times, land.clear_l)
+                                               if t < T_LEFT - 1e-9),
+            "at_33ms": {k: v[0] for k, v in exact.items()},
+            "trunk_lean_vertical_33ms_deg": -exact["trunk_tilt"][0] + args.slope,
+            "at_touchdown": {k: clean[k][times.index(0.0)] for k in SIGNALS},
+            "at_t1": {k: clean[k][-1] for k in SIGNALS},
+            "peak_knee_flexion_time_s": {"r": times[ipk], "l": times[ipl]},
+            "ranges": {k: [min(clean[k]), max(clean[k])] for k in SIGNALS},
+        }
+        json.dump(summ, sys.stdout, indent=1)
+        sys.stdout.write("\n")
+
+
+if __name__ == "__main__":
+    main()
