@@ -38,14 +38,15 @@ How it is built (data/README.md says the same in prose, with every number's sour
    vertical = 54.9 - slope deg forward of the slope normal) and estimates before and after.
 6. trunk_tx: 25 m/s along the slope at touchdown (approach speed 20-30 m/s), gravity along the
    slope, Coulomb friction mu = 0.05 times the normal force n(t) after touchdown.
-7. Measurement noise: zero-mean Gaussian, independent per sample, with the standard deviations
-   SIGMA below (angles: the paper's residual-analysis range 2.5-5.0 deg; trunk position: an
-   estimate), drawn from Python's Mersenne Twister with a fixed seed, so the files are
-   byte-for-byte reproducible. --noise 0 writes the underlying noise-free landing.
+7. The reference (reference_landing.*) is noise-free. SIGMA below are the noise levels to use as
+   the tracking sigma_i (angles: the paper's residual-analysis range 2.5-5.0 deg; trunk position:
+   an estimate). reference_landing_noisy.csv adds that noise: zero-mean Gaussian, independent
+   per sample, from Python's Mersenne Twister with a fixed seed (byte-for-byte reproducible).
 
 Run: python3 data/make_reference_landing.py [--outdir DIR] [--noise SCALE] [--summary]
-Writes DIR/reference_landing.csv, .mot and .json, and reference_landing_sigma.json (the noise
-levels as a job's "sigma" member); default DIR: this script's directory.
+Writes DIR/reference_landing.csv, .mot and .json, reference_landing_sigma.json (the noise levels
+as a job's "sigma" member) and reference_landing_noisy.csv; default DIR: this script's
+directory.
 Python 3 standard library only.
 """
 import argparse
@@ -313,7 +314,7 @@ class Landing:
 
 
 
-def write_files(outdir, times, sig, noise):
+def write_files(outdir, base, times, sig, noise, all_formats):
     names = ["time"] + SIGNALS
     units = ["s"] + ["m" if k in ("trunk_tx", "trunk_ty") else "deg" for k in SIGNALS]
     rows = []
@@ -323,15 +324,18 @@ def write_files(outdir, times, sig, noise):
             row.append(("%.4f" if k in ("trunk_tx", "trunk_ty") else "%.3f") % sig[k][i])
         rows.append(row)
     note = ("constructed reference landing (not measured): see data/README.md; "
-            "make_reference_landing.py, noise scale %g, seed %d" % (noise, SEED))
-    with open(os.path.join(outdir, "reference_landing.csv"), "w", newline="\n") as f:
+            "make_reference_landing.py, noise scale %g" % noise + (", seed %d" % SEED
+                                                                   if noise else ""))
+    with open(os.path.join(outdir, base + ".csv"), "w", newline="\n") as f:
         f.write("# " + note + "\n")
         f.write(",".join(names) + "\n")
         f.write(",".join(units) + "\n")
         for row in rows:
             f.write(",".join(row) + "\n")
-    with open(os.path.join(outdir, "reference_landing.mot"), "w", newline="\n") as f:
-        f.write("reference_landing\nversion=1\nnRows=%d\nnColumns=%d\ninDegrees=yes\n"
+    if not all_formats:
+        return
+    with open(os.path.join(outdir, base + ".mot"), "w", newline="\n") as f:
+        f.write(base + "\nversion=1\nnRows=%d\nnColumns=%d\ninDegrees=yes\n"
                 "endheader\n" % (len(rows), len(names)))
         f.write("\t".join(names) + "\n")
         for row in rows:
@@ -339,11 +343,11 @@ def write_files(outdir, times, sig, noise):
     doc = {"time": [float(r[0]) for r in rows],
            "signals": {k: [float(r[1 + j]) for r in rows] for j, k in enumerate(SIGNALS)},
            "angle_unit": "deg"}
-    with open(os.path.join(outdir, "reference_landing.json"), "w", newline="\n") as f:
+    with open(os.path.join(outdir, base + ".json"), "w", newline="\n") as f:
         json.dump(doc, f, separators=(",", ":"))
         f.write("\n")
     # the noise levels, as a job's "sigma" member (deg for angles, m for positions)
-    with open(os.path.join(outdir, "reference_landing_sigma.json"), "w", newline="\n") as f:
+    with open(os.path.join(outdir, base + "_sigma.json"), "w", newline="\n") as f:
         json.dump({k: SIGMA[k] for k in SIGNALS}, f, indent=1)
         f.write("\n")
 
@@ -352,7 +356,7 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--outdir", default=os.path.dirname(os.path.abspath(__file__)))
     ap.add_argument("--noise", type=float, default=1.0,
-                    help="noise scale: 1 = SIGMA (default), 0 = noise-free")
+                    help="noise scale of reference_landing_noisy.csv: 1 = SIGMA (default)")
     ap.add_argument("--slope", type=float, default=SLOPE_DEG, help="landing slope [deg]")
     ap.add_argument("--summary", action="store_true", help="print the checks as JSON")
     args = ap.parse_args()
@@ -360,12 +364,15 @@ def main():
     times = [round(T0 + i / RATE_HZ, 6) for i in range(n)]
     land = Landing(args.slope)
     clean = land.build(times)
+    # the reference itself is noise-free; the noisy variant (only a CSV) adds the seeded noise
+    write_files(args.outdir, "reference_landing", times, clean, 0.0, all_formats=True)
     rng = random.Random(SEED)
-    sig = {k: list(v) for k, v in clean.items()}
+    noisy = {k: list(v) for k, v in clean.items()}
     for i in range(n):
         for k in SIGNALS:
-            sig[k][i] += args.noise * rng.gauss(0.0, SIGMA[k])
-    write_files(args.outdir, times, sig, args.noise)
+            noisy[k][i] += args.noise * rng.gauss(0.0, SIGMA[k])
+    write_files(args.outdir, "reference_landing_noisy", times, noisy, args.noise,
+                all_formats=False)
     if args.summary:
         at = Landing(args.slope)
         exact = at.build([T_PEAK])
