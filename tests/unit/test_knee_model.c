@@ -157,9 +157,9 @@ static void test_shank_angle(void)
         }
 }
 
-/* Every row of lo_knee_eval_jac against central differences, both knees, random states with both
- * skis pressed into the snow (every contact point penetrating), moving, accelerating, muscles
- * off their equilibrium. */
+/* Every row of lo_knee_eval_jac against central differences, both knees, random states with the
+ * skis pressed into the snow (flat, or bent with some points just above the surface), moving,
+ * accelerating, muscles off their equilibrium. */
 static void test_derivatives(void)
 {
     lo_model_params p;
@@ -169,12 +169,19 @@ static void test_derivatives(void)
     ASSERT_INT_EQ(lo_model_create(&p, &m, &e), 0);
     static double jx[LO_KNEE_NJ * LO_NX], jxd[LO_KNEE_NJ * LO_NX];
     int checked = 0;
-    for (int trial = 0; trial < 6; trial++) {
+    for (int trial = 0; trial < 8; trial++) {
         double x[LO_NX], xdot[LO_NX];
         posture(m, urand(-0.6, 0.0), urand(0.3, 1.2), urand(-1.4, -0.1), 0.004, urand(-5, 20), 1, x,
                 xdot);
+        /* trials 0-3: every contact point in the snow; 4-7: bent skis and a shifted left leg,
+         * some points in the air just above the surface */
+        double bend = trial < 4 ? 0.002 : 0.01;
         for (int k = LO_Q_SKI_R_J1; k < LO_NQ; k++)
-            x[LO_X_Q + k] = urand(-0.002, 0.002);
+            x[LO_X_Q + k] = urand(-bend, bend);
+        if (trial >= 4) {
+            x[LO_X_Q + LO_Q_HIP_L] += urand(-0.05, 0.05);
+            x[LO_X_Q + LO_Q_KNEE_L] += urand(-0.05, 0.05);
+        }
         for (int k = LO_X_QD; k < LO_X_A; k++)
             x[k] += urand(-1, 1);
         for (int k = LO_X_A; k < LO_X_LCE; k++)
@@ -200,7 +207,7 @@ static void test_derivatives(void)
             for (int blk = 0; blk < 2; blk++) {
                 for (int k = 0; k < LO_NX; k++) {
                     double *v = blk ? xdot : x;
-                    double h = (blk == 0 && k >= LO_X_LCE) ? 1e-7 : 1e-6;
+                    double h = 1e-7;
                     double save = v[k];
                     lo_knee_loads lp, lm;
                     v[k] = save + h;
