@@ -26,7 +26,9 @@
  *   deg, knee -160..5 deg). No ankle limit: the boot restrains the ankle.
  * - Boot [E] (3.4): forward 7 N m/deg beyond a neutral lean of 15 deg, unloading at 60 %, rear
  *   35 N m/deg after 3 deg of free play, blend speed 0.1 rad/s, smoothing 1 deg.
- * - Snow [E] (3.3): 1e6 N/m per segment, Hunt-Crossley 0.75 s/m, smoothing 0.5 mm, mu 0.05,
+ * - Snow [E] (3.3): 1e6 N/m per segment, Hunt-Crossley 0.75 s/m, smoothing 0.2 mm
+ *   (penetrations are 0.05-0.3 mm from standing to the 6.9 BW peak; the smoothing's attraction in
+ *   the air, k y0^2/(4y), stays below 0.3 % BW on all 18 points at 0.3 m), mu 0.05,
  *   friction speed scale 0.1 m/s (skis slide at 20-30 m/s, so tanh(vx/v0) is 1 in practice).
  * - Slope 26 deg [E/D]: the paper's trunk lean of 54.9 deg to the vertical against a trunk about
  *   28 deg ahead of the slope normal implies a 25-30 deg landing slope (reference 4).
@@ -88,7 +90,7 @@ void lo_model_params_default(lo_model_params *p)
     p->binding = (lo_boot_mass){2.2, {0.06, -0.12}, 0.066};
 
     p->snow = (lo_snow_params){
-        .stiffness = 1e6, .damping = 0.75, .y0 = 5e-4, .k_lin = 0.0, .mu = 0.05, .v0 = 0.1};
+        .stiffness = 1e6, .damping = 0.75, .y0 = 2e-4, .k_lin = 0.0, .mu = 0.05, .v0 = 0.1};
 
     p->hip_limit = (lo_joint_limit){-30 * DEG, 160 * DEG, 5000, 2 * DEG, 0.1};
     p->knee_limit = (lo_joint_limit){-160 * DEG, 5 * DEG, 5000, 2 * DEG, 0.1};

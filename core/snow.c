@@ -2,8 +2,9 @@
  * snow.c: penetration force and smoothed Coulomb friction of the snow on one ski contact point,
  * with exact partials and the potential of the elastic part (equations in snow.h).
  *
- * The smoothed penetration d = (r - y)/2 is computed as y0^2/(4 (r + y)) in the air (y > 0),
- * where r - y would cancel, so the tiny force far above the snow keeps its digits.
+ * The smoothed penetration d = (r - y)/2 is computed as y0^2/(2 (r + y)) in the air (y > 0), and
+ * its slope (y/r - 1)/2 as -y0^2/(2 r (r + y)), where r - y would cancel, so the tiny force far
+ * above the snow keeps its digits.
  */
 #include "snow.h"
 
@@ -13,8 +14,8 @@ void lo_snow_force_eval(const lo_snow_params *p, double y, double vx, double vy,
 {
     double y0 = p->y0;
     double r = sqrt(y * y + y0 * y0);
-    double d = y > 0 ? 0.25 * y0 * y0 / (r + y) : 0.5 * (r - y); /* gait2d MAN eq. 12 */
-    double dd = 0.5 * (y / r - 1.0);
+    double d = y > 0 ? 0.5 * y0 * y0 / (r + y) : 0.5 * (r - y); /* gait2d MAN eq. 12 */
+    double dd = y > 0 ? -0.5 * y0 * y0 / (r * (r + y)) : 0.5 * (y / r - 1.0); /* (y - r)/(2r) */
     double damp = 1.0 - p->damping * vy; /* Hunt-Crossley-type: stiffer when moving in */
     double fy = p->stiffness * d * damp - p->k_lin * y;
     double dfy_dy = p->stiffness * dd * damp - p->k_lin;
@@ -27,9 +28,13 @@ void lo_snow_force_eval(const lo_snow_params *p, double y, double vx, double vy,
     out->dfx_dy = -p->mu * dfy_dy * t;
     out->dfx_dvy = -p->mu * dfy_dvy * t;
     out->dfx_dvx = -p->mu * fy * (1.0 - t * t) / p->v0;
-    /* P(y) = -int_0^y d: (y^2/2 - (y r + y0^2 ln((y + r)/y0))/2)/2 */
-    double lg = y >= 0 ? log((y + r) / y0) : log(y0 / (r - y));
-    double P = 0.5 * (0.5 * y * y - 0.5 * (y * r + y0 * y0 * lg));
+    /* P(y) = -int_0^y d = (y^2/2 - (y r + y0^2 ln((y + r)/y0))/2)/2; for y > 0 written as
+     * -y0^2 (y/(r + y) + ln((y + r)/y0))/4, since y^2 - y r = -y y0^2/(r + y) cancels */
+    double P;
+    if (y >= 0)
+        P = -0.25 * y0 * y0 * (y / (r + y) + log((y + r) / y0));
+    else
+        P = 0.5 * (0.5 * y * y - 0.5 * (y * r + y0 * y0 * log(y0 / (r - y))));
     out->energy = p->stiffness * P + 0.5 * p->k_lin * y * y;
     out->depth = d;
 }
