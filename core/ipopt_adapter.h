@@ -39,7 +39,7 @@ typedef struct lo_solver_options {
     int lbfgs_memory;                /* limited_memory_max_history [-] */
     int mumps_pivot_order;           /* mumps_pivot_order: 0 AMD, 2 AMF, 3 SCOTCH, 4 PORD, 5 METIS,
                                         6 QAMD, 7 automatic (default) */
-    double mumps_mem_percent;        /* mumps_mem_percent [%] */
+    int mumps_mem_percent;           /* mumps_mem_percent [%] */
     double bound_push;               /* bound_push [-] */
     double bound_frac;               /* bound_frac [-] */
     double mu_init;                  /* mu_init [-] */
