@@ -1,0 +1,169 @@
+/*
+ * main.c: landoptd, the landopt job service. Order of start (DESIGN.md section 6): settings
+ * (table-driven: flags, LANDOPT_* environment, config file), the tokens file, the data
+ * directory and its store (jobs left running by a crash are re-queued), the model (loaded once,
+ * before any worker forks, so every solve shares it), the worker pool, then HTTP. SIGTERM or
+ * SIGINT: stop accepting, let running solves finish within shutdown_grace_s, re-queue the rest,
+ * exit 0. Exit 2 for a bad configuration, 1 when a resource cannot be had (port, store).
+ */
+#define _GNU_SOURCE
+#include <errno.h>
+#include <pthread.h>
+#include <signal.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <time.h>
+#include <unistd.h>
+
+#include "http.h"
+#include "log.h"
+#include "routes.h"
+#include "server.h"
+
+static int lo_fail(int code, const char *msg, const lo_error *err)
+{
+    lo_log(LO_LOG_ERROR, msg,
+           json_pack("{s:s, s:s}", "detail", err ? err->text : "", "setting",
+                     err ? err->pointer : ""));
+    return code;
+}
+
+static int lo_is_loopback(const char *host)
+{
+    return !strncmp(host, "127.", 4) || !strcmp(host, "localhost") || !strcmp(host, "::1");
+}
+
+static int lo_mkdirs(const char *path)
+{
+    char p[LO_SETTING_STR_MAX];
+    snprintf(p, sizeof p, "%s", path);
+    for (char *s = p + 1; *s; s++) {
+        if (*s != '/') continue;
+        *s = 0;
+        if (mkdir(p, 0750) && errno != EEXIST) return -1;
+        *s = '/';
+    }
+    return mkdir(p, 0750) && errno != EEXIST ? -1 : 0;
+}
+
+int main(int argc, char **argv)
+{
+    static lo_server srv;
+    lo_error err;
+    lo_error_clear(&err);
+    int help = 0;
+    if (lo_settings_load(&srv.cfg, argc, argv, &help, &err)) {
+        fprintf(stderr, "landoptd: %s\n", err.text);
+        return 2;
+    }
+    if (help) {
+        lo_settings_help(stdout, "landoptd");
+        return 0;
+    }
+    if (lo_log_set_level(srv.cfg.log_level) < 0) {
+        fprintf(stderr, "landoptd: log_level must be debug, info, warn or error\n");
+        return 2;
+    }
+    srv.started = lo_mono();
+    lo_server_limits(&srv);
+    srv.engine = lo_engine_landopt();
+
+    if (*srv.cfg.tokens) {
+        if (lo_auth_load(srv.cfg.tokens, &srv.auth, &err)) return lo_fail(2, "tokens file", &err);
+    } else if (!lo_is_loopback(srv.cfg.host)) {
+        lo_error_set(&err, LO_EINVAL, "host",
+                     "refusing to listen on %s without a tokens file: set tokens (or use a "
+                     "loopback address)",
+                     srv.cfg.host);
+        return lo_fail(2, "configuration", &err);
+    }
+
+    /* block the stop signals in every thread; main waits for them with sigtimedwait */
+    sigset_t stop;
+    sigemptyset(&stop);
+    sigaddset(&stop, SIGTERM);
+    sigaddset(&stop, SIGINT);
+    sigaddset(&stop, SIGHUP);
+    pthread_sigmask(SIG_BLOCK, &stop, NULL);
+    signal(SIGPIPE, SIG_IGN);
+
+    if (lo_mkdirs(srv.cfg.data)) {
+        lo_error_set(&err, LO_EIO, "data", "cannot create the data directory %s: %s", srv.cfg.data,
+                     strerror(errno));
+        return lo_fail(1, "data directory", &err);
+    }
+    char dbpath[LO_SETTING_STR_MAX + 32];
+    snprintf(dbpath, sizeof dbpath, "%s/landopt.db", srv.cfg.data);
+    if (lo_store_open(dbpath, &srv.store, &err)) return lo_fail(1, "job store", &err);
+    int requeued = 0;
+    if (lo_store_recover(srv.store, &requeued, &err)) return lo_fail(1, "job store", &err);
+
+    if (srv.engine->init && srv.engine->init(*srv.cfg.model ? srv.cfg.model : NULL, &err))
+        return lo_fail(2, "model", &err);
+
+    srv.events = lo_events_create();
+    srv.metrics = lo_metrics_create();
+    lo_pool_config pc = {srv.cfg.workers,
+                         srv.cfg.job_memory_mb,
+                         srv.cfg.max_wall_s,
+                         srv.cfg.kill_grace_s,
+                         srv.cfg.progress_store_s,
+                         srv.cfg.max_result_bytes,
+                         srv.limits};
+    if (!srv.events || !srv.metrics ||
+        lo_pool_create(&pc, srv.engine, srv.store, srv.events, srv.metrics, &srv.pool, &err) ||
+        lo_pool_start(srv.pool, &err))
+        return lo_fail(1, "worker pool", &err);
+    lo_static_resolve(srv.cfg.dashboard, srv.dashboard_dir, sizeof srv.dashboard_dir);
+
+    lo_http *http = NULL;
+    if (lo_http_start(&srv, &http, &err)) {
+        lo_pool_shutdown(srv.pool, 0);
+        return lo_fail(1, "listen", &err);
+    }
+    srv.ready = 1;
+    char url[LO_SETTING_STR_MAX + 32];
+    snprintf(url, sizeof url, "http://%s:%d/", srv.cfg.host, srv.cfg.port);
+    lo_log(LO_LOG_INFO, "landoptd listening",
+           json_pack("{s:s, s:s, s:s, s:i, s:s, s:i, s:s, s:i}", "url", url, "version",
+                     lo_version(), "data", dbpath, "workers", srv.cfg.workers, "auth",
+                     srv.auth ? "tokens" : "none", "tokens", lo_auth_count(srv.auth), "dashboard",
+                     *srv.dashboard_dir ? srv.dashboard_dir : "(not built)", "requeued", requeued));
+    if (!srv.auth)
+        lo_log(LO_LOG_WARN,
+               "no tokens file: serving loopback only, without authentication (set tokens to "
+               "share the daemon)",
+               NULL);
+
+    int sig = 0;
+    double next_expire = 0;
+    for (;;) {
+        double now = lo_now();
+        if (now >= next_expire) {
+            int n = 0;
+            if (lo_store_expire(srv.store, now - srv.cfg.retention_s, &n, &err) == 0 && n > 0)
+                lo_log(LO_LOG_INFO, "results expired", json_pack("{s:i}", "count", n));
+            next_expire = now + 60;
+        }
+        struct timespec ts = {5, 0};
+        sig = sigtimedwait(&stop, NULL, &ts);
+        if (sig > 0) break;
+    }
+    lo_log(LO_LOG_INFO, "shutting down",
+           json_pack("{s:s, s:f}", "signal", sigabbrev_np(sig) ? sigabbrev_np(sig) : "?", "grace_s",
+                     srv.cfg.shutdown_grace_s));
+    srv.stopping = 1;
+    lo_http_quiesce(http);
+    lo_pool_shutdown(srv.pool, srv.cfg.shutdown_grace_s);
+    lo_events_shutdown(srv.events);
+    lo_http_stop(http);
+    lo_pool_destroy(srv.pool);
+    lo_events_destroy(srv.events);
+    lo_metrics_destroy(srv.metrics);
+    lo_auth_destroy(srv.auth);
+    lo_store_close(srv.store);
+    lo_log(LO_LOG_INFO, "stopped", NULL);
+    return 0;
+}

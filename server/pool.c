@@ -1,0 +1,620 @@
+/*
+ * pool.c: the supervisor thread and the worker children (see pool.h for the protocol).
+ *
+ * Why fork per job from a long-lived thread: the child starts from the daemon's memory (the model
+ * is loaded once and shared copy-on-write), gets a fresh address-space limit per job, and dies
+ * with its solve, so a leak or a crash in one job never reaches the next. PR_SET_PDEATHSIG is
+ * tied to the forking thread, which is why one thread (this one) forks, for the daemon's lifetime.
+ * After fork the child touches only what glibc makes fork-safe (malloc, stdio) and its own data.
+ *
+ * Final states: result "optimal"/"acceptable" -> successful; "cancelled" or a user cancel ->
+ * dismissed; any other result status, a child error, a signal, the wall-time limit -> failed
+ * with a message saying why (signal name, limit). A result is stored whenever one arrived, in the
+ * same transaction as the final status (store.h).
+ */
+#define _GNU_SOURCE
+#include "pool.h"
+
+#include <errno.h>
+#include <fcntl.h>
+#include <poll.h>
+#include <pthread.h>
+#include <signal.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/mman.h>
+#include <sys/prctl.h>
+#include <sys/resource.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include "jobdoc.h"
+#include "log.h"
+
+#define LO_POOL_MAX 64
+
+enum lo_stop_reason { LO_STOP_NONE, LO_STOP_USER, LO_STOP_WALL, LO_STOP_SHUTDOWN, LO_STOP_BIG };
+
+typedef struct lo_slot {
+    int busy;
+    pid_t pid;
+    int fd;               /* read end of the child's pipe, -1 after EOF */
+    volatile int *cancel; /* shared page polled by the child */
+    lo_job_row row;       /* id, owner, process (inputs freed after fork) */
+    double t_start;       /* monotonic [s] */
+    double kill_at;       /* monotonic [s], 0 = no kill pending */
+    int reason;           /* enum lo_stop_reason */
+    char *buf;            /* partial line from the child */
+    size_t n, cap;
+    char *result; /* result JSON text, owned */
+    char result_status[LO_STATUS_MAX];
+    char child_error[LO_ERROR_TEXT_MAX];
+    double last_store; /* monotonic time of the last progress write */
+} lo_slot;
+
+struct lo_pool {
+    lo_pool_config cfg;
+    const lo_engine *engine;
+    lo_store *store;
+    lo_events *events;
+    lo_metrics *metrics;
+    pthread_t thread;
+    int started;
+    pthread_mutex_t mu;
+    int wake[2];
+    int stopping;
+    double stop_deadline; /* monotonic */
+    pid_t parent;
+    lo_slot slots[LO_POOL_MAX];
+};
+
+const char *lo_signal_describe(int sig)
+{
+    static __thread char buf[96];
+    const char *name = sigabbrev_np(sig);
+    snprintf(buf, sizeof buf, "SIG%s (%s)", name ? name : "?", strsignal(sig));
+    return buf;
+}
+
+int lo_pool_create(const lo_pool_config *cfg, const lo_engine *engine, lo_store *store,
+                   lo_events *events, lo_metrics *metrics, lo_pool **out, lo_error *err)
+{
+    if (cfg->workers < 1 || cfg->workers > LO_POOL_MAX)
+        return lo_error_set(err, LO_EINVAL, "", "workers must be 1..%d", LO_POOL_MAX);
+    lo_pool *p = calloc(1, sizeof *p);
+    if (!p) return lo_error_set(err, LO_ENOMEM, "", "out of memory creating the pool");
+    p->cfg = *cfg;
+    p->engine = engine;
+    p->store = store;
+    p->events = events;
+    p->metrics = metrics;
+    p->parent = getpid();
+    pthread_mutex_init(&p->mu, NULL);
+    if (pipe2(p->wake, O_CLOEXEC | O_NONBLOCK)) {
+        free(p);
+        return lo_error_set(err, LO_EIO, "", "pipe: %s", strerror(errno));
+    }
+    for (int i = 0; i < LO_POOL_MAX; i++)
+        p->slots[i].fd = -1;
+    *out = p;
+    return 0;
+}
+
+void lo_pool_kick(lo_pool *p)
+{
+    char c = 1;
+    ssize_t w = write(p->wake[1], &c, 1);
+    (void)w;
+}
+
+int lo_pool_workers(const lo_pool *p)
+{
+    return p->cfg.workers;
+}
+
+int lo_pool_busy(lo_pool *p)
+{
+    pthread_mutex_lock(&p->mu);
+    int n = 0;
+    for (int i = 0; i < p->cfg.workers; i++)
+        n += p->slots[i].busy;
+    pthread_mutex_unlock(&p->mu);
+    return n;
+}
+
+static void lo_slot_stop(lo_pool *p, lo_slot *s, int reason)
+{
+    if (s->reason == LO_STOP_NONE || reason == LO_STOP_SHUTDOWN) s->reason = reason;
+    *s->cancel = 1;
+    double kill_at = lo_mono() + (reason == LO_STOP_SHUTDOWN ? 0 : p->cfg.kill_grace_s);
+    if (!s->kill_at || kill_at < s->kill_at) s->kill_at = kill_at;
+}
+
+int lo_pool_cancel(lo_pool *p, const char *job_id)
+{
+    int found = 0;
+    pthread_mutex_lock(&p->mu);
+    for (int i = 0; i < p->cfg.workers; i++) {
+        lo_slot *s = &p->slots[i];
+        if (s->busy && !strcmp(s->row.id, job_id)) {
+            lo_slot_stop(p, s, LO_STOP_USER);
+            found = 1;
+        }
+    }
+    pthread_mutex_unlock(&p->mu);
+    if (found) lo_pool_kick(p);
+    return found;
+}
+
+/* ---- the child ---- */
+
+typedef struct lo_child_ctx {
+    int fd;
+    volatile int *cancel;
+    json_t *refs;
+} lo_child_ctx;
+
+static void lo_write_all(int fd, const char *p, size_t n)
+{
+    while (n) {
+        ssize_t w = write(fd, p, n);
+        if (w < 0 && errno == EINTR) continue;
+        if (w <= 0) _exit(3);
+        p += w;
+        n -= (size_t)w;
+    }
+}
+
+static void lo_child_line(int fd, char tag, json_t *doc)
+{
+    char *text = json_dumps(doc, JSON_COMPACT);
+    if (!text) _exit(3);
+    char head[2] = {tag, ' '};
+    lo_write_all(fd, head, 2);
+    lo_write_all(fd, text, strlen(text));
+    lo_write_all(fd, "\n", 1);
+    free(text);
+}
+
+static void lo_child_progress(void *ctx, const lo_progress *pr)
+{
+    lo_child_ctx *c = ctx;
+    json_t *d = json_pack("{s:s, s:i, s:i, s:i, s:f, s:f, s:f, s:f, s:f}", "stage",
+                          pr->stage ? pr->stage : "", "stage_index", pr->stage_index, "stage_count",
+                          pr->stage_count, "iteration", pr->iteration, "objective", pr->objective,
+                          "inf_pr", pr->inf_pr, "inf_du", pr->inf_du, "elapsed_s", pr->elapsed_s,
+                          "fraction", pr->fraction);
+    if (!d) return; /* NaN objective: jansson refuses it; skip the event */
+    lo_child_line(c->fd, 'P', d);
+    json_decref(d);
+}
+
+static int lo_child_cancelled(void *ctx)
+{
+    lo_child_ctx *c = ctx;
+    return *c->cancel != 0;
+}
+
+static json_t *lo_child_resolve(void *ctx, const char *job_id)
+{
+    lo_child_ctx *c = ctx;
+    json_t *r = json_object_get(c->refs, job_id);
+    return r ? json_incref(r) : NULL;
+}
+
+static void lo_child_main(lo_pool *p, const lo_job *job, json_t *refs, int wfd,
+                          volatile int *cancel)
+{
+    prctl(PR_SET_PDEATHSIG, SIGKILL);
+    if (getppid() != p->parent) _exit(4); /* the daemon died between fork and prctl */
+    sigset_t all;
+    sigemptyset(&all);
+    pthread_sigmask(SIG_SETMASK, &all, NULL);
+    signal(SIGTERM, SIG_DFL);
+    signal(SIGINT, SIG_DFL);
+    signal(SIGPIPE, SIG_DFL);
+    signal(SIGHUP, SIG_DFL);
+    /* keep stdin/stdout/stderr and the pipe; no listening socket or store handle survives */
+    if (wfd != 3) {
+        if (dup2(wfd, 3) < 0) _exit(3);
+        wfd = 3;
+    }
+    for (int fd = 4; fd < 1024; fd++)
+        close(fd);
+    if (p->cfg.memory_mb > 0) {
+        struct rlimit rl;
+        rl.rlim_cur = rl.rlim_max = (rlim_t)p->cfg.memory_mb * 1024 * 1024;
+        setrlimit(RLIMIT_AS, &rl);
+    }
+    lo_child_ctx ctx = {wfd, cancel, refs};
+    lo_run_hooks hooks = {&ctx, lo_child_progress, lo_child_cancelled, lo_child_resolve};
+    json_t *result = NULL;
+    lo_error err;
+    lo_error_clear(&err);
+    int rc = p->engine->job_run(job, &hooks, &result, &err);
+    if (rc) {
+        json_t *e =
+            json_pack("{s:i, s:s, s:s}", "code", rc, "pointer", err.pointer, "text", err.text);
+        lo_child_line(wfd, 'E', e);
+        _exit(2);
+    }
+    lo_child_line(wfd, 'R', result ? result : json_null());
+    _exit(0);
+}
+
+/* ---- the supervisor ---- */
+
+static void lo_publish_status(lo_pool *p, const char *id)
+{
+    if (!p->events) return;
+    lo_job_row row;
+    if (lo_store_get(p->store, id, 0, &row, NULL)) return;
+    json_t *doc = lo_jobdoc_status(&row, 0);
+    char *text = json_dumps(doc, JSON_COMPACT);
+    json_decref(doc);
+    if (text) lo_events_publish(p->events, id, "status", text, lo_jobdoc_final(row.status));
+    free(text);
+}
+
+/* Fails a claimed job that never reached a child. */
+static void lo_fail_early(lo_pool *p, const lo_job_row *row, const char *msg)
+{
+    lo_error err;
+    if (lo_store_finish(p->store, row->id, "failed", msg, NULL, NULL, &err))
+        lo_log(LO_LOG_ERROR, "store finish failed",
+               json_pack("{s:s, s:s}", "job", row->id, "error", err.text));
+    lo_log(LO_LOG_WARN, "job failed", json_pack("{s:s, s:s}", "job", row->id, "reason", msg));
+    lo_publish_status(p, row->id);
+}
+
+/* Claims and starts one job into slot s. 1 started, 0 queue empty, -1 error (try later). */
+static int lo_spawn(lo_pool *p, lo_slot *s)
+{
+    lo_job_row row;
+    lo_error err;
+    lo_error_clear(&err);
+    int c = lo_store_claim(p->store, &row, &err);
+    if (c <= 0) {
+        if (c < 0) lo_log(LO_LOG_ERROR, "claim failed", json_pack("{s:s}", "error", err.text));
+        return c < 0 ? -1 : 0;
+    }
+    json_error_t jerr;
+    json_t *doc = json_loads(row.inputs ? row.inputs : "{}", 0, &jerr);
+    lo_job *job = NULL;
+    if (!doc || p->engine->job_parse(row.process, doc, &p->cfg.limits, &job, &err)) {
+        char msg[LO_ERROR_TEXT_MAX + LO_ERROR_POINTER_MAX + 96];
+        snprintf(msg, sizeof msg, "the stored job is no longer valid: %s%s%s",
+                 doc ? err.text : jerr.text, *err.pointer ? " at " : "", err.pointer);
+        json_decref(doc);
+        lo_fail_early(p, &row, msg);
+        lo_job_row_cleanup(&row);
+        return 1;
+    }
+    /* results of referenced jobs, for the child's resolve hook */
+    json_t *refs = json_object();
+    const char *const *ids = p->engine->job_references ? p->engine->job_references(job) : NULL;
+    for (int i = 0; ids && ids[i]; i++) {
+        char *text = NULL;
+        if (lo_store_result(p->store, ids[i], &text, NULL) == 0) {
+            json_t *r = json_loads(text, 0, NULL);
+            if (r) json_object_set_new(refs, ids[i], r);
+        }
+        free(text);
+    }
+    int fds[2];
+    volatile int *cancel =
+        mmap(NULL, sizeof(int), PROT_READ | PROT_WRITE, MAP_SHARED | MAP_ANONYMOUS, -1, 0);
+    if (cancel == MAP_FAILED || pipe2(fds, O_CLOEXEC)) {
+        if (cancel != MAP_FAILED) munmap((void *)cancel, sizeof(int));
+        lo_store_requeue(p->store, row.id, NULL);
+        p->engine->job_destroy(job);
+        json_decref(doc);
+        json_decref(refs);
+        lo_job_row_cleanup(&row);
+        return -1;
+    }
+    *cancel = 0;
+    pid_t pid = fork();
+    if (pid == 0) {
+        close(fds[0]);
+        int wfd = fds[1];
+        /* pipe2's O_CLOEXEC does not matter: the child does not exec */
+        lo_child_main(p, job, refs, wfd, cancel);
+        _exit(5);
+    }
+    close(fds[1]);
+    p->engine->job_destroy(job);
+    json_decref(doc);
+    json_decref(refs);
+    if (pid < 0) {
+        int e = errno;
+        close(fds[0]);
+        munmap((void *)cancel, sizeof(int));
+        lo_store_requeue(p->store, row.id, NULL);
+        lo_job_row_cleanup(&row);
+        lo_log(LO_LOG_ERROR, "fork failed", json_pack("{s:s}", "error", strerror(e)));
+        return -1;
+    }
+    free(row.inputs);
+    row.inputs = NULL;
+    memset(s, 0, sizeof *s);
+    s->busy = 1;
+    s->pid = pid;
+    s->fd = fds[0];
+    s->cancel = cancel;
+    s->row = row;
+    s->t_start = s->last_store = lo_mono();
+    lo_log(LO_LOG_INFO, "job started",
+           json_pack("{s:s, s:s, s:s, s:i, s:i}", "job", row.id, "process", row.process, "owner",
+                     row.owner, "pid", (int)pid, "attempt", row.attempts));
+    lo_publish_status(p, row.id);
+    return 1;
+}
+
+static void lo_on_progress(lo_pool *p, lo_slot *s, const char *text)
+{
+    json_t *d = json_loads(text, 0, NULL);
+    if (!json_is_object(d)) {
+        json_decref(d);
+        return;
+    }
+    double frac = json_number_value(json_object_get(d, "fraction"));
+    if (frac < 0) frac = 0;
+    if (frac > 1) frac = 1;
+    json_object_set_new(d, "jobID", json_string(s->row.id));
+    json_object_set_new(d, "status", json_string("running"));
+    json_object_set_new(d, "progress", json_real(100.0 * frac));
+    char *out = json_dumps(d, JSON_COMPACT);
+    if (out && p->events) lo_events_publish(p->events, s->row.id, "progress", out, 0);
+    free(out);
+    double now = lo_mono();
+    if (now - s->last_store >= p->cfg.progress_store_s) {
+        char msg[256];
+        const char *stage = json_string_value(json_object_get(d, "stage"));
+        snprintf(msg, sizeof msg, "%s%siteration %lld, objective %.6g", stage ? stage : "",
+                 stage && *stage ? ": " : "",
+                 (long long)json_integer_value(json_object_get(d, "iteration")),
+                 json_number_value(json_object_get(d, "objective")));
+        lo_store_progress(p->store, s->row.id, 100.0 * frac, msg, NULL);
+        s->last_store = now;
+    }
+    json_decref(d);
+}
+
+static void lo_on_line(lo_pool *p, lo_slot *s, char *line)
+{
+    if (line[0] == 'P' && line[1] == ' ') {
+        lo_on_progress(p, s, line + 2);
+    } else if (line[0] == 'R' && line[1] == ' ') {
+        free(s->result);
+        s->result = strdup(line + 2);
+        json_t *r = json_loads(line + 2, 0, NULL);
+        const char *st = json_string_value(json_object_get(r, "status"));
+        snprintf(s->result_status, sizeof s->result_status, "%s", st ? st : "unknown");
+        json_decref(r);
+    } else if (line[0] == 'E' && line[1] == ' ') {
+        json_t *e = json_loads(line + 2, 0, NULL);
+        const char *t = json_string_value(json_object_get(e, "text"));
+        const char *ptr = json_string_value(json_object_get(e, "pointer"));
+        snprintf(s->child_error, sizeof s->child_error, "%s%s%s", t ? t : "the job failed",
+                 ptr && *ptr ? " at " : "", ptr && *ptr ? ptr : "");
+        json_decref(e);
+    }
+}
+
+/* Reads what the child wrote; returns 1 at EOF. */
+static int lo_slot_read(lo_pool *p, lo_slot *s)
+{
+    char chunk[65536];
+    ssize_t r = read(s->fd, chunk, sizeof chunk);
+    if (r < 0 && (errno == EINTR || errno == EAGAIN)) return 0;
+    if (r <= 0) return 1;
+    if (s->n + (size_t)r + 1 > s->cap) {
+        size_t cap = s->cap ? s->cap : 65536;
+        while (cap < s->n + (size_t)r + 1)
+            cap *= 2;
+        if ((long)cap > p->cfg.max_result_bytes + 65536) {
+            lo_slot_stop(p, s, LO_STOP_BIG);
+            s->kill_at = lo_mono();
+            s->n = 0;
+            return 0;
+        }
+        char *b = realloc(s->buf, cap);
+        if (!b) return 1;
+        s->buf = b;
+        s->cap = cap;
+    }
+    memcpy(s->buf + s->n, chunk, (size_t)r);
+    s->n += (size_t)r;
+    s->buf[s->n] = 0;
+    char *start = s->buf, *nl;
+    while ((nl = memchr(start, '\n', s->n - (size_t)(start - s->buf)))) {
+        *nl = 0;
+        lo_on_line(p, s, start);
+        start = nl + 1;
+    }
+    size_t left = s->n - (size_t)(start - s->buf);
+    memmove(s->buf, start, left);
+    s->n = left;
+    return 0;
+}
+
+static void lo_slot_finish(lo_pool *p, lo_slot *s)
+{
+    int wst = 0;
+    while (waitpid(s->pid, &wst, 0) < 0 && errno == EINTR) {
+    }
+    double secs = lo_mono() - s->t_start;
+    const char *status = "failed";
+    char msg[900];
+    int store_result = s->result != NULL;
+    if (s->reason == LO_STOP_SHUTDOWN) {
+        lo_store_requeue(p->store, s->row.id, NULL);
+        lo_log(LO_LOG_INFO, "job re-queued at shutdown", json_pack("{s:s}", "job", s->row.id));
+        goto done;
+    }
+    if (s->reason == LO_STOP_USER) {
+        status = "dismissed";
+        snprintf(msg, sizeof msg, "dismissed while running (after %.1f s)", secs);
+        store_result = 0;
+    } else if (s->reason == LO_STOP_WALL) {
+        snprintf(msg, sizeof msg, "stopped at the wall-time limit of %g s", p->cfg.max_wall_s);
+    } else if (s->reason == LO_STOP_BIG) {
+        snprintf(msg, sizeof msg, "the result is larger than max_result_bytes (%ld)",
+                 p->cfg.max_result_bytes);
+        store_result = 0;
+    } else if (s->result) {
+        const char *rs = s->result_status;
+        if (!strcmp(rs, "optimal") || !strcmp(rs, "acceptable"))
+            status = "successful";
+        else if (!strcmp(rs, "cancelled"))
+            status = "dismissed";
+        snprintf(msg, sizeof msg, "result status: %s", rs);
+    } else if (WIFSIGNALED(wst)) {
+        int sig = WTERMSIG(wst);
+        snprintf(msg, sizeof msg, "the solve was killed by %s%s", lo_signal_describe(sig),
+                 p->cfg.memory_mb > 0 &&
+                         (sig == SIGSEGV || sig == SIGABRT || sig == SIGBUS || sig == SIGKILL)
+                     ? "; it may have hit the per-job memory limit"
+                     : "");
+        if (p->cfg.memory_mb > 0 && sig != SIGKILL) {
+            size_t k = strlen(msg);
+            snprintf(msg + k, sizeof msg - k, " (%ld MiB)", p->cfg.memory_mb);
+        }
+    } else if (*s->child_error) {
+        snprintf(msg, sizeof msg, "%s", s->child_error);
+    } else {
+        snprintf(msg, sizeof msg, "the solve exited with status %d and no result",
+                 WIFEXITED(wst) ? WEXITSTATUS(wst) : -1);
+    }
+    lo_error err;
+    lo_error_clear(&err);
+    if (lo_store_finish(p->store, s->row.id, status, msg, store_result ? s->result : NULL,
+                        store_result ? s->result_status : NULL, &err)) {
+        lo_log(LO_LOG_ERROR, "store finish failed; job re-queued",
+               json_pack("{s:s, s:s}", "job", s->row.id, "error", err.text));
+        lo_store_requeue(p->store, s->row.id, NULL);
+    } else {
+        lo_metrics_solve(p->metrics, secs, status);
+        lo_log(!strcmp(status, "failed") ? LO_LOG_WARN : LO_LOG_INFO, "job finished",
+               json_pack("{s:s, s:s, s:s, s:f}", "job", s->row.id, "status", status, "message", msg,
+                         "seconds", secs));
+    }
+done:
+    lo_publish_status(p, s->row.id);
+    if (s->fd >= 0) close(s->fd);
+    munmap((void *)s->cancel, sizeof(int));
+    free(s->buf);
+    free(s->result);
+    memset(s, 0, sizeof *s);
+    s->fd = -1;
+}
+
+static void *lo_pool_main(void *arg)
+{
+    lo_pool *p = arg;
+    double next_claim = 0;
+    for (;;) {
+        pthread_mutex_lock(&p->mu);
+        double now = lo_mono();
+        int busy = 0;
+        for (int i = 0; i < p->cfg.workers; i++)
+            busy += p->slots[i].busy;
+        if (p->stopping && busy == 0) {
+            pthread_mutex_unlock(&p->mu);
+            break;
+        }
+        /* fill free slots */
+        if (!p->stopping && now >= next_claim) {
+            for (int i = 0; i < p->cfg.workers; i++) {
+                if (p->slots[i].busy) continue;
+                int r = lo_spawn(p, &p->slots[i]);
+                if (r < 0) next_claim = now + 1.0;
+                if (r <= 0) break;
+            }
+        }
+        /* deadlines */
+        if (p->stopping && now >= p->stop_deadline)
+            for (int i = 0; i < p->cfg.workers; i++)
+                if (p->slots[i].busy && p->slots[i].reason != LO_STOP_SHUTDOWN)
+                    lo_slot_stop(p, &p->slots[i], LO_STOP_SHUTDOWN);
+        double wait = 1.0;
+        struct pollfd pfd[LO_POOL_MAX + 1];
+        int map[LO_POOL_MAX + 1], n = 0;
+        pfd[n].fd = p->wake[0];
+        pfd[n].events = POLLIN;
+        map[n++] = -1;
+        for (int i = 0; i < p->cfg.workers; i++) {
+            lo_slot *s = &p->slots[i];
+            if (!s->busy) continue;
+            if (s->reason == LO_STOP_NONE && now - s->t_start >= p->cfg.max_wall_s)
+                lo_slot_stop(p, s, LO_STOP_WALL);
+            if (s->kill_at && now >= s->kill_at) {
+                kill(s->pid, SIGKILL);
+                s->kill_at = now + 3600; /* once */
+            }
+            if (s->kill_at && s->kill_at - now < wait) wait = s->kill_at - now;
+            double wall_left = s->t_start + p->cfg.max_wall_s - now;
+            if (s->reason == LO_STOP_NONE && wall_left < wait) wait = wall_left;
+            if (s->fd >= 0) {
+                pfd[n].fd = s->fd;
+                pfd[n].events = POLLIN;
+                map[n++] = i;
+            }
+        }
+        if (p->stopping && p->stop_deadline - now < wait) wait = p->stop_deadline - now;
+        pthread_mutex_unlock(&p->mu);
+        if (wait < 0.001) wait = 0.001;
+        int pr = poll(pfd, (nfds_t)n, (int)(wait * 1000.0) + 1);
+        if (pr <= 0) continue;
+        pthread_mutex_lock(&p->mu);
+        if (pfd[0].revents) {
+            char drain[256];
+            while (read(p->wake[0], drain, sizeof drain) > 0) {
+            }
+            next_claim = 0;
+        }
+        for (int k = 1; k < n; k++) {
+            if (!pfd[k].revents) continue;
+            lo_slot *s = &p->slots[map[k]];
+            if (lo_slot_read(p, s)) lo_slot_finish(p, s);
+        }
+        pthread_mutex_unlock(&p->mu);
+    }
+    return NULL;
+}
+
+int lo_pool_start(lo_pool *p, lo_error *err)
+{
+    sigset_t all, old;
+    sigfillset(&all);
+    pthread_sigmask(SIG_SETMASK, &all, &old); /* the thread takes no signals */
+    int rc = pthread_create(&p->thread, NULL, lo_pool_main, p);
+    pthread_sigmask(SIG_SETMASK, &old, NULL);
+    if (rc) return lo_error_set(err, LO_EINTERNAL, "", "pthread_create: %s", strerror(rc));
+    p->started = 1;
+    return 0;
+}
+
+void lo_pool_shutdown(lo_pool *p, double grace_s)
+{
+    if (!p || !p->started) return;
+    pthread_mutex_lock(&p->mu);
+    p->stopping = 1;
+    p->stop_deadline = lo_mono() + grace_s;
+    pthread_mutex_unlock(&p->mu);
+    lo_pool_kick(p);
+    pthread_join(p->thread, NULL);
+    p->started = 0;
+}
+
+void lo_pool_destroy(lo_pool *p)
+{
+    if (!p) return;
+    lo_pool_shutdown(p, 0);
+    close(p->wake[0]);
+    close(p->wake[1]);
+    pthread_mutex_destroy(&p->mu);
+    free(p);
+}

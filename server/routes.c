@@ -1,0 +1,812 @@
+/*
+ * routes.c: the request handling of landoptd (see routes.h for the route table). Every input
+ * from outside is checked against a hard limit of the settings before it is used: body bytes,
+ * nesting depth, array lengths (jsonguard.c), then the job parser's limits (grid nodes,
+ * iterations, wall time, samples, sweep size), query parameters, id and key lengths. Nothing is
+ * written to the store until the whole job validated; a rejected request changes nothing.
+ *
+ * Ownership: users see, reference and dismiss only their own jobs (403 for another owner's),
+ * admins all. Referenced jobs (warm start, initial posture) must exist, be visible to the
+ * submitter and have a stored result.
+ */
+#include "routes.h"
+
+#include <ctype.h>
+#include <stdarg.h>
+#include <errno.h>
+#include <fcntl.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <time.h>
+#include <unistd.h>
+
+#include "jobdoc.h"
+#include "jsonguard.h"
+#include "log.h"
+
+#define LO_LIST_MAX 1000 /* jobs per page */
+
+void lo_server_limits(lo_server *srv)
+{
+    lo_job_limits *l = &srv->limits;
+    lo_job_limits_default(l);
+    l->max_nodes = srv->cfg.max_nodes;
+    l->max_iter = srv->cfg.max_iter;
+    l->max_wall_s = srv->cfg.max_wall_s;
+    l->max_samples = srv->cfg.max_samples;
+    l->max_sweep = srv->cfg.max_sweep;
+    l->max_content_bytes = srv->cfg.max_content_bytes;
+}
+
+void lo_response_header(lo_response *rs, const char *name, const char *value)
+{
+    if (rs->nheaders >= LO_RESP_HEADERS_MAX) return;
+    rs->header_name[rs->nheaders] = strdup(name);
+    rs->header_value[rs->nheaders] = strdup(value);
+    rs->nheaders++;
+}
+
+void lo_response_cleanup(lo_response *rs)
+{
+    free(rs->body);
+    for (int i = 0; i < rs->nheaders; i++) {
+        free(rs->header_name[i]);
+        free(rs->header_value[i]);
+    }
+    memset(rs, 0, sizeof *rs);
+}
+
+void lo_response_set_body(lo_response *rs, int status, const char *type, char *body)
+{
+    free(rs->body);
+    rs->status = status;
+    rs->content_type = type;
+    rs->body = body;
+    rs->len = body ? strlen(body) : 0;
+}
+
+static void lo_set_json(lo_response *rs, int status, json_t *doc)
+{
+    char *text = doc ? json_dumps(doc, JSON_COMPACT | JSON_PRESERVE_ORDER) : NULL;
+    json_decref(doc);
+    if (!text) {
+        lo_response_problem(rs, LO_ENOMEM, NULL);
+        return;
+    }
+    lo_response_set_body(rs, status, "application/json", text);
+}
+
+void lo_response_problem(lo_response *rs, int code, const lo_error *err)
+{
+    int status = lo_error_http_status(code);
+    char type[96];
+    snprintf(type, sizeof type, "urn:landopt:error:%s", lo_error_name(code));
+    json_t *p = json_object();
+    json_object_set_new(p, "type", json_string(type));
+    json_object_set_new(p, "title", json_string(lo_error_message(code)));
+    json_object_set_new(p, "status", json_integer(status));
+    const char *detail = err && *err->text ? err->text : lo_error_message(code);
+    json_object_set_new(
+        p, "detail", json_string(detail) ? json_string(detail) : json_string("(detail not UTF-8)"));
+    json_t *ptr = json_string(err ? err->pointer : "");
+    json_object_set_new(p, "pointer", ptr ? ptr : json_string(""));
+    json_object_set_new(p, "code", json_string(lo_error_name(code)));
+    char *text = json_dumps(p, JSON_COMPACT | JSON_PRESERVE_ORDER);
+    json_decref(p);
+    lo_response_set_body(rs, status, "application/problem+json", text);
+}
+
+void lo_response_problemf(lo_response *rs, int code, const char *pointer, const char *fmt, ...)
+{
+    lo_error e;
+    lo_error_clear(&e);
+    e.code = code;
+    snprintf(e.pointer, sizeof e.pointer, "%s", pointer ? pointer : "");
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(e.text, sizeof e.text, fmt, ap);
+    va_end(ap);
+    lo_response_problem(rs, code, &e);
+}
+
+static const char *lo_query(const lo_request *rq, const char *key)
+{
+    for (int i = 0; i < rq->nquery; i++)
+        if (rq->query_key[i] && !strcmp(rq->query_key[i], key)) return rq->query_value[i];
+    return NULL;
+}
+
+/* Parses a non-negative integer query parameter within [lo, hi]; -1 and a problem otherwise. */
+static long lo_query_long(const lo_request *rq, lo_response *rs, const char *key, long def, long lo,
+                          long hi)
+{
+    const char *v = lo_query(rq, key);
+    if (!v) return def;
+    char *end = NULL;
+    errno = 0;
+    long x = strtol(v, &end, 10);
+    if (!*v || *end || errno || x < lo || x > hi) {
+        lo_response_problemf(rs, LO_EINVAL, "",
+                             "query parameter %s must be an integer from %ld to %ld", key, lo, hi);
+        return -1;
+    }
+    return x;
+}
+
+void lo_routes_cors(const lo_server *srv, const char *origin, lo_response *rs)
+{
+    const char *list = srv->cfg.cors_origins;
+    if (!origin || !*origin || !*list) return;
+    int ok = !strcmp(list, "*");
+    size_t on = strlen(origin);
+    for (const char *p = list; !ok && *p;) {
+        while (*p == ' ' || *p == ',')
+            p++;
+        const char *e = p;
+        while (*e && *e != ',')
+            e++;
+        size_t n = (size_t)(e - p);
+        while (n && p[n - 1] == ' ')
+            n--;
+        if (n == on && !strncmp(p, origin, n)) ok = 1;
+        p = e;
+    }
+    if (!ok) return;
+    lo_response_header(rs, "Access-Control-Allow-Origin", origin);
+    lo_response_header(rs, "Vary", "Origin");
+    lo_response_header(rs, "Access-Control-Expose-Headers",
+                       "Location, Retry-After, Idempotent-Replayed");
+}
+
+/* ---- auth and ownership ---- */
+
+static int lo_who(lo_server *srv, const lo_request *rq, lo_response *rs, lo_principal *who)
+{
+    lo_error err;
+    lo_error_clear(&err);
+    int rc = lo_auth_check(srv->auth, rq->authorization, who, &err);
+    if (rc) {
+        lo_response_problem(rs, rc, &err);
+        lo_response_header(rs, "WWW-Authenticate", "Bearer realm=\"landopt\"");
+        return rc;
+    }
+    snprintf(rs->owner, sizeof rs->owner, "%s", who->owner);
+    return 0;
+}
+
+static int lo_id_ok(const char *id)
+{
+    size_t n = strlen(id);
+    if (n < 1 || n >= LO_JOB_ID_MAX) return 0;
+    for (size_t i = 0; i < n; i++)
+        if (!isalnum((unsigned char)id[i]) && id[i] != '-') return 0;
+    return 1;
+}
+
+/* Loads a job the principal may see; fills a 404/403 problem otherwise. */
+static int lo_visible_job(lo_server *srv, const lo_principal *who, const char *id, lo_job_row *row,
+                          lo_response *rs)
+{
+    lo_error err;
+    lo_error_clear(&err);
+    if (!lo_id_ok(id)) {
+        lo_response_problemf(rs, LO_ENOTFOUND, "", "no job with id '%.64s'", id);
+        return LO_ENOTFOUND;
+    }
+    int rc = lo_store_get(srv->store, id, 0, row, &err);
+    if (rc) {
+        lo_response_problem(rs, rc, &err);
+        return rc;
+    }
+    if (!who->admin && strcmp(row->owner, who->owner) != 0) {
+        lo_response_problemf(rs, LO_EFORBIDDEN, "", "job %s belongs to another owner", id);
+        return LO_EFORBIDDEN;
+    }
+    return 0;
+}
+
+/* ---- simple documents ---- */
+
+static void lo_route_landing(lo_response *rs)
+{
+    json_t *links = json_array();
+    const char *l[][3] = {
+        {"/", "self", "this document"},
+        {"/api", "service-desc", "the API definition (OpenAPI 3)"},
+        {"/conformance", "http://www.opengis.net/def/rel/ogc/1.0/conformance", "conformance"},
+        {"/processes", "http://www.opengis.net/def/rel/ogc/1.0/processes", "processes"},
+        {"/jobs", "http://www.opengis.net/def/rel/ogc/1.0/job-list", "jobs"},
+    };
+    for (size_t i = 0; i < sizeof l / sizeof l[0]; i++)
+        json_array_append_new(
+            links, json_pack("{s:s, s:s, s:s}", "href", l[i][0], "rel", l[i][1], "title", l[i][2]));
+    lo_set_json(rs, 200,
+                json_pack("{s:s, s:s, s:s, s:o}", "title", "landopt", "description",
+                          "Predicts neuromuscular control patterns that minimise ACL forces in "
+                          "ski jump landings (Heinrich et al. 2020)",
+                          "version", lo_version(), "links", links));
+}
+
+static void lo_route_conformance(lo_response *rs)
+{
+    lo_set_json(rs, 200,
+                json_pack("{s:[s, s, s, s]}", "conformsTo",
+                          "http://www.opengis.net/spec/ogcapi-processes-1/1.0/conf/core",
+                          "http://www.opengis.net/spec/ogcapi-processes-1/1.0/conf/json",
+                          "http://www.opengis.net/spec/ogcapi-processes-1/1.0/conf/job-list",
+                          "http://www.opengis.net/spec/ogcapi-processes-1/1.0/conf/dismiss"));
+}
+
+static void lo_route_processes(lo_server *srv, lo_response *rs)
+{
+    json_t *list = srv->engine->process_list();
+    if (!list) {
+        lo_response_problemf(rs, LO_EINTERNAL, "", "the process list is unavailable");
+        return;
+    }
+    if (json_is_array(list)) {
+        json_t *doc = json_object();
+        json_object_set_new(doc, "processes", list);
+        list = doc;
+    }
+    if (!json_object_get(list, "links"))
+        json_object_set_new(list, "links",
+                            json_pack("[{s:s, s:s}]", "href", "/processes", "rel", "self"));
+    lo_set_json(rs, 200, list);
+}
+
+static void lo_route_process(lo_server *srv, const char *id, lo_response *rs)
+{
+    json_t *d = srv->engine->process_describe(id);
+    if (!d) {
+        lo_response_problemf(rs, LO_ENOTFOUND, "", "no process '%.64s'; see GET /processes", id);
+        return;
+    }
+    lo_set_json(rs, 200, d);
+}
+
+static void lo_route_metrics(lo_server *srv, lo_response *rs)
+{
+    lo_metrics_gauges g;
+    memset(&g, 0, sizeof g);
+    lo_store_counts(srv->store, g.jobs, NULL);
+    g.workers = srv->pool ? lo_pool_workers(srv->pool) : 0;
+    g.busy = srv->pool ? lo_pool_busy(srv->pool) : 0;
+    g.subscribers = srv->events ? lo_events_subscribers(srv->events) : 0;
+    g.uptime_s = lo_mono() - srv->started;
+    char *text = srv->metrics ? lo_metrics_render(srv->metrics, &g) : NULL;
+    if (!text) text = strdup("");
+    lo_response_set_body(rs, 200, "text/plain; version=0.0.4; charset=utf-8", text);
+}
+
+static void lo_route_model(lo_server *srv, lo_response *rs)
+{
+    json_t *m = srv->engine->model_json ? srv->engine->model_json() : NULL;
+    if (!m) {
+        lo_response_problemf(rs, LO_ENOTFOUND, "", "this daemon has no model description");
+        return;
+    }
+    lo_set_json(rs, 200, m);
+}
+
+/* ---- jobs ---- */
+
+/* Where in doc a reference to job id sits (for error pointers). */
+static void lo_ref_pointer(const json_t *doc, const char *id, char *out, size_t cap)
+{
+    static const char *const paths[][3] = {
+        {"warm_start", NULL, "/inputs/warm_start/job"},
+        {"constraints", "initial_posture", "/inputs/constraints/initial_posture/job"}};
+    const json_t *in = json_object_get(doc, "inputs");
+    for (size_t i = 0; i < 2; i++) {
+        const json_t *o = json_object_get(in, paths[i][0]);
+        if (paths[i][1]) o = json_object_get(o, paths[i][1]);
+        const char *s = json_string_value(json_object_get(o, "job"));
+        if (s && !strcmp(s, id)) {
+            snprintf(out, cap, "%s", paths[i][2]);
+            return;
+        }
+    }
+    snprintf(out, cap, "/inputs");
+}
+
+static void lo_route_execute(lo_server *srv, const lo_request *rq, const char *process,
+                             lo_response *rs)
+{
+    lo_principal who;
+    if (lo_who(srv, rq, rs, &who)) return;
+    if (srv->stopping) {
+        lo_response_problemf(rs, LO_EBUSY, "", "the daemon is shutting down; submit again later");
+        lo_response_header(rs, "Retry-After", "30");
+        rs->status = 503;
+        return;
+    }
+    json_t *desc = srv->engine->process_describe(process);
+    if (!desc) {
+        lo_response_problemf(rs, LO_ENOTFOUND, "", "no process '%.64s'; see GET /processes",
+                             process);
+        return;
+    }
+    json_decref(desc);
+    const char *idem = rq->idempotency_key;
+    if (idem) {
+        size_t n = strlen(idem);
+        int ok = n >= 1 && n < LO_IDEM_MAX;
+        for (size_t i = 0; ok && i < n; i++)
+            ok = idem[i] > 32 && idem[i] < 127;
+        if (!ok) {
+            lo_response_problemf(rs, LO_EPARSE, "",
+                                 "Idempotency-Key must be 1 to %d printable ASCII characters",
+                                 LO_IDEM_MAX - 1);
+            return;
+        }
+    }
+    if ((long)rq->body_len > srv->cfg.max_body_bytes) {
+        lo_response_problemf(rs, LO_ELIMIT, "", "the body has %zu bytes; the limit is %ld",
+                             rq->body_len, srv->cfg.max_body_bytes);
+        return;
+    }
+    if (!rq->body || rq->body_len == 0) {
+        lo_response_problemf(rs, LO_EPARSE, "",
+                             "the body must be a JSON job document {\"inputs\": {...}}");
+        return;
+    }
+    lo_error err;
+    lo_error_clear(&err);
+    int rc = lo_json_check_depth(rq->body, rq->body_len, srv->cfg.max_json_depth, &err);
+    if (rc) {
+        lo_response_problem(rs, rc, &err);
+        return;
+    }
+    json_error_t jerr;
+    json_t *doc = json_loadb(rq->body, rq->body_len, JSON_REJECT_DUPLICATES, &jerr);
+    if (!doc) {
+        lo_response_problemf(rs, LO_EPARSE, "", "malformed JSON at line %d, column %d: %s",
+                             jerr.line, jerr.column, jerr.text);
+        return;
+    }
+    if (!json_is_object(doc)) {
+        json_decref(doc);
+        lo_response_problemf(rs, LO_EINVAL, "", "the job document must be a JSON object");
+        return;
+    }
+    if ((rc = lo_json_check_arrays(doc, srv->cfg.max_array_len, &err))) {
+        json_decref(doc);
+        lo_response_problem(rs, rc, &err);
+        return;
+    }
+    lo_job *job = NULL;
+    if ((rc = srv->engine->job_parse(process, doc, &srv->limits, &job, &err))) {
+        json_decref(doc);
+        lo_response_problem(rs, rc, &err);
+        return;
+    }
+    const char *const *refs = srv->engine->job_references ? srv->engine->job_references(job) : NULL;
+    for (int i = 0; refs && refs[i]; i++) {
+        char ptr[128];
+        lo_ref_pointer(doc, refs[i], ptr, sizeof ptr);
+        lo_job_row ref;
+        lo_error e2;
+        lo_error_clear(&e2);
+        int g = lo_id_ok(refs[i]) ? lo_store_get(srv->store, refs[i], 0, &ref, &e2) : LO_ENOTFOUND;
+        if (g == LO_ENOTFOUND) {
+            lo_response_problemf(rs, LO_EINVAL, ptr, "the referenced job '%.64s' does not exist",
+                                 refs[i]);
+        } else if (g) {
+            lo_response_problem(rs, g, &e2);
+        } else if (!who.admin && strcmp(ref.owner, who.owner) != 0) {
+            g = LO_EFORBIDDEN;
+            lo_response_problemf(rs, LO_EFORBIDDEN, ptr,
+                                 "the referenced job %s belongs to another owner", refs[i]);
+        } else if (!ref.has_result || ref.result_expired) {
+            g = LO_ECONFLICT;
+            lo_response_problemf(
+                rs, LO_ECONFLICT, ptr,
+                "the referenced job %s has %s (status %s); submit this job when it has "
+                "finished",
+                refs[i], ref.result_expired ? "an expired result" : "no result yet", ref.status);
+        }
+        if (g) {
+            srv->engine->job_destroy(job);
+            json_decref(doc);
+            return;
+        }
+    }
+    srv->engine->job_destroy(job);
+    /* store the document as given (compact), so the worker parses exactly what was validated */
+    lo_job_row row;
+    memset(&row, 0, sizeof row);
+    lo_store_new_id(row.id);
+    snprintf(row.process, sizeof row.process, "%.*s", LO_PROCESS_MAX - 1, process);
+    snprintf(row.owner, sizeof row.owner, "%s", who.owner);
+    row.inputs = json_dumps(doc, JSON_COMPACT | JSON_PRESERVE_ORDER);
+    json_decref(doc);
+    if (!row.inputs) {
+        lo_response_problemf(rs, LO_ENOMEM, "", "out of memory storing the job");
+        return;
+    }
+    int existing = 0;
+    rc = lo_store_insert(srv->store, &row, idem, srv->cfg.max_queued_per_owner, &existing, &err);
+    lo_job_row_cleanup(&row);
+    if (rc) {
+        lo_response_problem(rs, rc, &err);
+        if (rc == LO_EBUSY) {
+            long busy = srv->pool ? lo_pool_busy(srv->pool) : 0;
+            char ra[16];
+            snprintf(ra, sizeof ra, "%d", busy ? 30 : 5);
+            lo_response_header(rs, "Retry-After", ra);
+        }
+        return;
+    }
+    if (!existing) {
+        if (srv->pool) lo_pool_kick(srv->pool);
+        lo_log(LO_LOG_INFO, "job accepted",
+               json_pack("{s:s, s:s, s:s}", "job", row.id, "process", row.process, "owner",
+                         row.owner));
+    }
+    /* re-read for the queue position and the current state (an idempotent replay may be done) */
+    lo_job_row cur;
+    if (lo_store_get(srv->store, row.id, 0, &cur, NULL)) cur = row;
+    long pos = 0;
+    lo_store_queue_position(srv->store, cur.id, &pos, NULL);
+    char loc[96];
+    snprintf(loc, sizeof loc, "/jobs/%s", cur.id);
+    lo_response_header(rs, "Location", loc);
+    if (existing) lo_response_header(rs, "Idempotent-Replayed", "true");
+    lo_set_json(rs, existing ? 200 : 201, lo_jobdoc_status(&cur, pos));
+}
+
+static int lo_status_ok(const char *s)
+{
+    for (int i = 0; i < 5; i++)
+        if (!strcmp(s, lo_job_statuses[i])) return 1;
+    return 0;
+}
+
+static void lo_route_jobs(lo_server *srv, const lo_request *rq, lo_response *rs)
+{
+    lo_principal who;
+    if (lo_who(srv, rq, rs, &who)) return;
+    const char *status = lo_query(rq, "status");
+    const char *owner = lo_query(rq, "owner");
+    if (status && !lo_status_ok(status)) {
+        lo_response_problemf(rs, LO_EINVAL, "",
+                             "status must be accepted, running, successful, failed or dismissed");
+        return;
+    }
+    if (owner && strlen(owner) >= LO_OWNER_MAX) {
+        lo_response_problemf(rs, LO_EINVAL, "", "owner has at most %d characters",
+                             LO_OWNER_MAX - 1);
+        return;
+    }
+    if (!who.admin) {
+        if (owner && strcmp(owner, who.owner)) {
+            lo_response_problemf(rs, LO_EFORBIDDEN, "", "users list only their own jobs");
+            return;
+        }
+        owner = who.owner;
+    }
+    long limit = lo_query_long(rq, rs, "limit", 100, 1, LO_LIST_MAX);
+    if (limit < 0) return;
+    long offset = lo_query_long(rq, rs, "offset", 0, 0, 1000000000L);
+    if (offset < 0) return;
+    lo_job_row *rows = calloc((size_t)limit, sizeof *rows);
+    if (!rows) {
+        lo_response_problemf(rs, LO_ENOMEM, "", "out of memory listing jobs");
+        return;
+    }
+    int n = 0, total = 0;
+    lo_error err;
+    lo_error_clear(&err);
+    int rc =
+        lo_store_list(srv->store, status, owner, (int)limit, (int)offset, rows, &n, &total, &err);
+    if (rc) {
+        free(rows);
+        lo_response_problem(rs, rc, &err);
+        return;
+    }
+    json_t *jobs = json_array();
+    for (int i = 0; i < n; i++) {
+        long pos = 0;
+        if (!strcmp(rows[i].status, "accepted"))
+            lo_store_queue_position(srv->store, rows[i].id, &pos, NULL);
+        json_array_append_new(jobs, lo_jobdoc_status(&rows[i], pos));
+    }
+    free(rows);
+    json_t *links = json_array();
+    char base[200], href[300];
+    snprintf(base, sizeof base, "/jobs?%s%s%s%s%slimit=%ld", status ? "status=" : "",
+             status ? status : "", status ? "&" : "", owner && who.admin ? "owner=" : "",
+             owner && who.admin ? owner : "", limit);
+    /* owner is [A-Za-z0-9._@-] (auth.c) and status one of five words: no escaping needed */
+    snprintf(href, sizeof href, "%s&offset=%ld", base, offset);
+    json_array_append_new(links, json_pack("{s:s, s:s, s:s}", "href", href, "rel", "self", "type",
+                                           "application/json"));
+    if (offset + n < total) {
+        snprintf(href, sizeof href, "%s&offset=%ld", base, offset + n);
+        json_array_append_new(links, json_pack("{s:s, s:s, s:s}", "href", href, "rel", "next",
+                                               "type", "application/json"));
+    }
+    if (offset > 0) {
+        snprintf(href, sizeof href, "%s&offset=%ld", base, offset > limit ? offset - limit : 0);
+        json_array_append_new(links, json_pack("{s:s, s:s, s:s}", "href", href, "rel", "prev",
+                                               "type", "application/json"));
+    }
+    lo_set_json(rs, 200,
+                json_pack("{s:o, s:i, s:i, s:o}", "jobs", jobs, "numberMatched", total,
+                          "numberReturned", n, "links", links));
+}
+
+static void lo_route_job(lo_server *srv, const lo_request *rq, const char *id, lo_response *rs)
+{
+    lo_principal who;
+    if (lo_who(srv, rq, rs, &who)) return;
+    lo_job_row row;
+    if (lo_visible_job(srv, &who, id, &row, rs)) return;
+    long pos = 0;
+    if (!strcmp(row.status, "accepted")) lo_store_queue_position(srv->store, id, &pos, NULL);
+    lo_set_json(rs, 200, lo_jobdoc_status(&row, pos));
+}
+
+static void lo_route_dismiss(lo_server *srv, const lo_request *rq, const char *id, lo_response *rs)
+{
+    lo_principal who;
+    if (lo_who(srv, rq, rs, &who)) return;
+    lo_job_row row;
+    if (lo_visible_job(srv, &who, id, &row, rs)) return;
+    char was[LO_STATUS_MAX] = "";
+    lo_error err;
+    lo_error_clear(&err);
+    int rc = lo_store_dismiss(srv->store, id, was, &err);
+    if (rc) {
+        lo_response_problem(rs, rc, &err);
+        return;
+    }
+    if (!strcmp(was, "accepted")) {
+        lo_log(LO_LOG_INFO, "job dismissed", json_pack("{s:s, s:s}", "job", id, "by", who.owner));
+        if (srv->events) {
+            lo_job_row now;
+            if (!lo_store_get(srv->store, id, 0, &now, NULL)) {
+                json_t *d = lo_jobdoc_status(&now, 0);
+                char *t = json_dumps(d, JSON_COMPACT);
+                json_decref(d);
+                if (t) lo_events_publish(srv->events, id, "status", t, 1);
+                free(t);
+            }
+        }
+    } else if (!strcmp(was, "running")) {
+        int here = srv->pool && lo_pool_cancel(srv->pool, id);
+        lo_log(LO_LOG_INFO, "job cancel requested",
+               json_pack("{s:s, s:s, s:b}", "job", id, "by", who.owner, "running_here", here));
+        /* the IPOPT callback stops within an iteration; wait a little for the final state */
+        double until = lo_mono() + (here ? srv->cfg.kill_grace_s + 1.0 : 0);
+        while (lo_mono() < until) {
+            if (!lo_store_get(srv->store, id, 0, &row, NULL) && lo_jobdoc_final(row.status)) break;
+            struct timespec ts = {0, 20 * 1000 * 1000};
+            nanosleep(&ts, NULL);
+        }
+    } else {
+        lo_response_problemf(rs, LO_ECONFLICT, "",
+                             "job %s is already %s; there is nothing to dismiss", id, was);
+        return;
+    }
+    if (lo_store_get(srv->store, id, 0, &row, &err)) {
+        lo_response_problem(rs, err.code, &err);
+        return;
+    }
+    lo_set_json(rs, lo_jobdoc_final(row.status) ? 200 : 202, lo_jobdoc_status(&row, 0));
+}
+
+static void lo_route_results(lo_server *srv, const lo_request *rq, const char *id, lo_response *rs)
+{
+    lo_principal who;
+    if (lo_who(srv, rq, rs, &who)) return;
+    const char *format = lo_query(rq, "format");
+    if (!format) format = "json";
+    if (strcmp(format, "json") && strcmp(format, "csv") && strcmp(format, "sto")) {
+        lo_response_problemf(rs, LO_EINVAL, "", "format must be json, csv or sto");
+        return;
+    }
+    lo_job_row row;
+    if (lo_visible_job(srv, &who, id, &row, rs)) return;
+    if (!row.has_result) {
+        if (lo_jobdoc_final(row.status))
+            lo_response_problemf(rs, LO_ENOTFOUND, "", "job %s is %s and has no result: %s", id,
+                                 row.status, row.message);
+        else
+            lo_response_problemf(rs, LO_ENOTFOUND, "", "job %s is %s; its result is not ready", id,
+                                 row.status);
+        return;
+    }
+    char *text = NULL;
+    lo_error err;
+    lo_error_clear(&err);
+    int rc = lo_store_result(srv->store, id, &text, &err);
+    if (rc) {
+        lo_response_problem(rs, rc, &err);
+        return;
+    }
+    if (!strcmp(format, "json")) {
+        lo_response_set_body(rs, 200, "application/json", text);
+        return;
+    }
+    if (!srv->engine->result_format) {
+        free(text);
+        lo_response_problemf(rs, LO_ENOTFOUND, "", "this daemon cannot write %s", format);
+        return;
+    }
+    json_t *doc = json_loads(text, 0, NULL);
+    free(text);
+    char *out = NULL;
+    size_t len = 0;
+    rc = doc ? srv->engine->result_format(doc, format, &out, &len, &err) : LO_EIO;
+    json_decref(doc);
+    if (rc) {
+        if (!doc) lo_error_set(&err, LO_EIO, "", "the stored result is not JSON");
+        lo_response_problem(rs, rc, &err);
+        return;
+    }
+    free(rs->body);
+    rs->status = 200;
+    rs->content_type = !strcmp(format, "csv") ? "text/csv; charset=utf-8" : "text/plain";
+    rs->body = out;
+    rs->len = len;
+    char disp[128];
+    snprintf(disp, sizeof disp, "attachment; filename=\"%.40s.%.3s\"", id, format);
+    lo_response_header(rs, "Content-Disposition", disp);
+}
+
+char *lo_routes_status_text(lo_server *srv, const char *job_id, int *final)
+{
+    lo_job_row row;
+    *final = 1;
+    if (lo_store_get(srv->store, job_id, 0, &row, NULL)) return NULL;
+    long pos = 0;
+    if (!strcmp(row.status, "accepted")) lo_store_queue_position(srv->store, job_id, &pos, NULL);
+    *final = lo_jobdoc_final(row.status);
+    json_t *d = lo_jobdoc_status(&row, pos);
+    char *t = json_dumps(d, JSON_COMPACT);
+    json_decref(d);
+    return t;
+}
+
+static void lo_route_events(lo_server *srv, const lo_request *rq, const char *id, lo_response *rs)
+{
+    lo_principal who;
+    if (lo_who(srv, rq, rs, &who)) return;
+    lo_job_row row;
+    if (lo_visible_job(srv, &who, id, &row, rs)) return;
+    rs->status = 200;
+    rs->content_type = "text/event-stream";
+    snprintf(rs->stream_job, sizeof rs->stream_job, "%.40s", id);
+    lo_response_header(rs, "Cache-Control", "no-cache");
+    lo_response_header(rs, "X-Accel-Buffering", "no");
+}
+
+/* ---- dispatch ---- */
+
+/* Splits "/a/b/c" into at most 4 segments (copied into buf). Returns the count, -1 if longer. */
+static int lo_split(const char *path, char segs[4][128])
+{
+    int n = 0;
+    const char *p = path;
+    while (*p == '/')
+        p++;
+    while (*p) {
+        if (n == 4) return -1;
+        const char *e = strchr(p, '/');
+        size_t len = e ? (size_t)(e - p) : strlen(p);
+        if (len >= 128) return -1;
+        memcpy(segs[n], p, len);
+        segs[n][len] = 0;
+        n++;
+        if (!e) break;
+        p = e + 1;
+        if (!*p) break; /* trailing slash */
+    }
+    return n;
+}
+
+static int lo_wants_json(const lo_request *rq)
+{
+    const char *f = lo_query(rq, "f");
+    if (f) return !strcmp(f, "json");
+    return rq->accept && strstr(rq->accept, "application/json") && !strstr(rq->accept, "html");
+}
+
+int lo_routes_handle(lo_server *srv, const lo_request *rq, lo_response *rs)
+{
+    memset(rs, 0, sizeof *rs);
+    const char *m = rq->method ? rq->method : "";
+    const char *path = rq->path && *rq->path ? rq->path : "/";
+    int get = !strcmp(m, "GET") || !strcmp(m, "HEAD");
+    int post = !strcmp(m, "POST"), del = !strcmp(m, "DELETE");
+    if (!strcmp(m, "OPTIONS")) {
+        rs->status = 204;
+        lo_response_header(rs, "Allow", "GET, HEAD, POST, DELETE, OPTIONS");
+        lo_routes_cors(srv, rq->origin, rs);
+        if (rs->nheaders > 1) {
+            lo_response_header(rs, "Access-Control-Allow-Methods",
+                               "GET, HEAD, POST, DELETE, OPTIONS");
+            lo_response_header(rs, "Access-Control-Allow-Headers",
+                               "Authorization, Content-Type, Idempotency-Key, Last-Event-ID");
+            lo_response_header(rs, "Access-Control-Max-Age", "600");
+        }
+        return 0;
+    }
+    char seg[4][128];
+    int ns = lo_split(path, seg);
+    int allowed = 1; /* the method is right for the path */
+    if (ns < 0) {
+        lo_response_problemf(rs, LO_ENOTFOUND, "", "no such resource");
+    } else if (ns == 0 && get && lo_wants_json(rq)) {
+        lo_route_landing(rs);
+    } else if (ns == 1 && !strcmp(seg[0], "healthz")) {
+        if ((allowed = get))
+            lo_response_set_body(rs, 200, "application/json", strdup("{\"status\":\"ok\"}"));
+    } else if (ns == 1 && !strcmp(seg[0], "readyz")) {
+        if ((allowed = get)) {
+            int ok = srv->ready && !srv->stopping;
+            lo_response_set_body(rs, ok ? 200 : 503, "application/json",
+                                 strdup(ok              ? "{\"status\":\"ready\"}"
+                                        : srv->stopping ? "{\"status\":\"stopping\"}"
+                                                        : "{\"status\":\"starting\"}"));
+        }
+    } else if (ns == 1 && !strcmp(seg[0], "metrics")) {
+        if ((allowed = get)) lo_route_metrics(srv, rs);
+    } else if (ns == 1 && !strcmp(seg[0], "api")) {
+        if ((allowed = get)) {
+            char *b = malloc(lo_openapi_yaml_len + 1);
+            if (b) {
+                memcpy(b, lo_openapi_yaml, lo_openapi_yaml_len);
+                b[lo_openapi_yaml_len] = 0;
+            }
+            lo_response_set_body(rs, 200, "application/vnd.oai.openapi;version=3.0", b);
+            rs->len = lo_openapi_yaml_len;
+        }
+    } else if (ns == 1 && !strcmp(seg[0], "conformance")) {
+        if ((allowed = get)) lo_route_conformance(rs);
+    } else if (ns == 1 && !strcmp(seg[0], "model")) {
+        if ((allowed = get)) lo_route_model(srv, rs);
+    } else if (ns >= 1 && !strcmp(seg[0], "processes")) {
+        if (ns == 1) {
+            if ((allowed = get)) lo_route_processes(srv, rs);
+        } else if (ns == 2) {
+            if ((allowed = get)) lo_route_process(srv, seg[1], rs);
+        } else if (ns == 3 && !strcmp(seg[2], "execution")) {
+            if ((allowed = post)) lo_route_execute(srv, rq, seg[1], rs);
+        } else {
+            lo_response_problemf(rs, LO_ENOTFOUND, "", "no such resource");
+        }
+    } else if (ns >= 1 && !strcmp(seg[0], "jobs")) {
+        if (ns == 1) {
+            if ((allowed = get)) lo_route_jobs(srv, rq, rs);
+        } else if (ns == 2) {
+            if (get)
+                lo_route_job(srv, rq, seg[1], rs);
+            else if (del)
+                lo_route_dismiss(srv, rq, seg[1], rs);
+            else
+                allowed = 0;
+        } else if (ns == 3 && !strcmp(seg[2], "results")) {
+            if ((allowed = get)) lo_route_results(srv, rq, seg[1], rs);
+        } else if (ns == 3 && !strcmp(seg[2], "events")) {
+            if ((allowed = get)) lo_route_events(srv, rq, seg[1], rs);
+        } else {
+            lo_response_problemf(rs, LO_ENOTFOUND, "", "no such resource");
+        }
+    } else if (get) {
+        lo_static_serve(srv, path, rs);
+    } else {
+        allowed = 0;
+    }
+    if (!allowed) {
+        lo_response_problemf(rs, LO_EINVAL, "", "method %.16s is not allowed here", m);
+        rs->status = 405;
+        lo_response_header(rs, "Allow", "GET, HEAD, POST, DELETE, OPTIONS");
+    }
+    lo_routes_cors(srv, rq->origin, rs);
+    return 0;
+}

@@ -1,0 +1,270 @@
+/*
+ * settings.c: the settings table of landoptd and the loaders that read it from flags, the
+ * environment and a config file. Every value passes the same parser and range check whatever its
+ * source, so a bad LANDOPT_WORKERS and a bad --workers fail with the same sentence. Units are in
+ * the table (seconds, bytes, MiB); a limit of the table is a hard limit of the daemon
+ * (STYLE.md: every input from outside has one).
+ */
+#include "settings.h"
+
+#include <ctype.h>
+#include <errno.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#define OFF(f) offsetof(lo_settings, f)
+#define SZ(f)  sizeof(((lo_settings *)0)->f)
+#define S(n, d, doc)                                                                               \
+    {                                                                                              \
+#n, LO_SET_STR, OFF(n), SZ(n), d, 0, 0, "", doc                                            \
+    }
+#define I(n, d, lo, hi, u, doc)                                                                    \
+    {                                                                                              \
+#n, LO_SET_INT, OFF(n), 0, d, lo, hi, u, doc                                               \
+    }
+#define L(n, d, lo, hi, u, doc)                                                                    \
+    {                                                                                              \
+#n, LO_SET_LONG, OFF(n), 0, d, lo, hi, u, doc                                              \
+    }
+#define D(n, d, lo, hi, u, doc)                                                                    \
+    {                                                                                              \
+#n, LO_SET_DOUBLE, OFF(n), 0, d, lo, hi, u, doc                                            \
+    }
+
+static const lo_setting_def lo_settings_defs[] = {
+    S(host, "127.0.0.1", "Listen address (IPv4). A non-loopback address needs a tokens file."),
+    I(port, "8080", 1, 65535, "", "Listen port."),
+    S(data, "./landopt-data", "Data directory; holds the SQLite job store landopt.db."),
+    I(workers, "2", 1, 64, "processes", "Worker processes: solves at once."),
+    S(model, "", "Model file (JSON) loaded once at start; empty for the built-in model."),
+    S(tokens, "",
+      "Tokens file: lines 'TOKEN OWNER ROLE' (role user|admin). Empty: no auth, loopback only."),
+    S(cors_origins, "", "Comma-separated origins allowed by CORS, or '*'; empty: no CORS headers."),
+    S(dashboard, "", "Directory of the dashboard files served at /; empty: the built copy."),
+    S(log_level, "info", "Lowest log level written: debug, info, warn or error."),
+    L(max_body_bytes, "8388608", 1024, 1073741824, "bytes", "Largest request body."),
+    I(max_json_depth, "32", 2, 1000, "levels", "Deepest nesting of a job document."),
+    L(max_array_len, "200000", 1, 100000000, "elements", "Longest JSON array in a job."),
+    I(max_nodes, "400", 2, 100000, "nodes", "Grid nodes per solve."),
+    I(max_iter, "10000", 1, 1000000, "iterations", "IPOPT iterations per solve."),
+    D(max_wall_s, "3600", 0.1, 604800, "s", "Wall time per job; then cancel, then SIGKILL."),
+    I(max_samples, "100000", 2, 100000000, "samples", "Samples per tracking signal."),
+    I(max_sweep, "64", 1, 10000, "weights", "Weights in one sweep job."),
+    L(max_content_bytes, "4194304", 0, 1073741824, "bytes", "Inline tracking-file content."),
+    L(job_memory_mb, "4096", 0, 1048576, "MiB", "Address space per solve (RLIMIT_AS); 0: none."),
+    I(max_queued_per_owner, "100", 1, 1000000, "jobs",
+      "Queued (accepted) jobs per owner; more get 429."),
+    D(retention_s, "2592000", 1, 3153600000.0, "s", "Results kept for; then 410 Gone."),
+    I(conn_timeout_s, "30", 1, 3600, "s", "Idle HTTP connection timeout."),
+    I(max_connections, "256", 1, 100000, "connections", "HTTP connections at once."),
+    I(max_connections_per_ip, "64", 1, 100000, "connections", "HTTP connections per client."),
+    D(sse_heartbeat_s, "10", 0.05, 3600, "s", "Event-stream heartbeat interval."),
+    D(kill_grace_s, "5", 0, 3600, "s", "After a cancel or timeout, SIGKILL the solve after."),
+    D(shutdown_grace_s, "30", 0, 86400, "s", "On SIGTERM, running solves may finish within."),
+    D(progress_store_s, "1", 0, 3600, "s", "Progress written to the store at most every."),
+    L(max_result_bytes, "268435456", 1024, 4294967296.0, "bytes", "Largest result of a worker."),
+    {NULL, 0, 0, 0, NULL, 0, 0, NULL, NULL},
+};
+
+const lo_setting_def *lo_settings_table(size_t *count)
+{
+    if (count) *count = sizeof lo_settings_defs / sizeof lo_settings_defs[0] - 1;
+    return lo_settings_defs;
+}
+
+static const lo_setting_def *lo_settings_find(const char *name)
+{
+    char norm[64];
+    size_t n = strlen(name);
+    if (n >= sizeof norm) return NULL;
+    for (size_t i = 0; i <= n; i++)
+        norm[i] = name[i] == '-' ? '_' : (char)tolower((unsigned char)name[i]);
+    for (const lo_setting_def *d = lo_settings_defs; d->name; d++)
+        if (strcmp(d->name, norm) == 0) return d;
+    return NULL;
+}
+
+static int lo_setting_apply(lo_settings *s, const lo_setting_def *d, const char *value,
+                            lo_error *err)
+{
+    char *p = (char *)s + d->offset;
+    if (d->type == LO_SET_STR) {
+        if (strlen(value) >= d->size)
+            return lo_error_set(err, LO_EINVAL, d->name, "setting %s: value longer than %zu bytes",
+                                d->name, d->size - 1);
+        memcpy(p, value, strlen(value) + 1);
+        return 0;
+    }
+    errno = 0;
+    char *end = NULL;
+    double v = strtod(value, &end);
+    while (end && isspace((unsigned char)*end))
+        end++;
+    if (!*value || errno || !end || *end || !isfinite(v))
+        return lo_error_set(err, LO_EINVAL, d->name, "setting %s: '%s' is not a number", d->name,
+                            value);
+    if (d->type != LO_SET_DOUBLE && v != floor(v))
+        return lo_error_set(err, LO_EINVAL, d->name, "setting %s: '%s' is not an integer", d->name,
+                            value);
+    if (v < d->min || v > d->max)
+        return lo_error_set(err, LO_EINVAL, d->name,
+                            "setting %s: %s is out of range; allowed %.15g to %.15g %s", d->name,
+                            value, d->min, d->max, d->unit);
+    if (d->type == LO_SET_INT)
+        *(int *)p = (int)v;
+    else if (d->type == LO_SET_LONG)
+        *(long *)p = (long)v;
+    else
+        *(double *)p = v;
+    return 0;
+}
+
+void lo_settings_defaults(lo_settings *s)
+{
+    memset(s, 0, sizeof *s);
+    for (const lo_setting_def *d = lo_settings_defs; d->name; d++)
+        (void)lo_setting_apply(s, d, d->def, NULL);
+}
+
+int lo_settings_set(lo_settings *s, const char *name, const char *value, lo_error *err)
+{
+    const lo_setting_def *d = lo_settings_find(name);
+    if (!d)
+        return lo_error_set(err, LO_ENOTFOUND, name,
+                            "unknown setting '%s'; see landoptd --help for the list", name);
+    return lo_setting_apply(s, d, value, err);
+}
+
+static char *lo_trim(char *t)
+{
+    while (isspace((unsigned char)*t))
+        t++;
+    size_t n = strlen(t);
+    while (n && isspace((unsigned char)t[n - 1]))
+        t[--n] = 0;
+    return t;
+}
+
+int lo_settings_load_file(lo_settings *s, const char *path, lo_error *err)
+{
+    FILE *f = fopen(path, "r");
+    if (!f) return lo_error_set(err, LO_EIO, "", "cannot open config file %s", path);
+    char line[2 * LO_SETTING_STR_MAX];
+    int lineno = 0, rc = 0;
+    while (fgets(line, sizeof line, f)) {
+        lineno++;
+        char *t = lo_trim(line);
+        if (!*t || *t == '#') continue;
+        char *eq = strchr(t, '=');
+        if (!eq) {
+            rc = lo_error_set(err, LO_EINVAL, "", "%s:%d: expected 'name = value'", path, lineno);
+            break;
+        }
+        *eq = 0;
+        char *name = lo_trim(t), *value = lo_trim(eq + 1);
+        size_t vn = strlen(value);
+        if (vn >= 2 && value[0] == '"' && value[vn - 1] == '"') {
+            value[vn - 1] = 0;
+            value++;
+        }
+        if ((rc = lo_settings_set(s, name, value, err)) != 0) {
+            if (err) {
+                char tmp[2 * LO_SETTING_STR_MAX + LO_ERROR_TEXT_MAX];
+                snprintf(tmp, sizeof tmp, "%s:%d: %s", path, lineno, err->text);
+                size_t n = strlen(tmp);
+                if (n >= sizeof err->text) n = sizeof err->text - 1;
+                memcpy(err->text, tmp, n);
+                err->text[n] = 0;
+            }
+            break;
+        }
+    }
+    fclose(f);
+    return rc;
+}
+
+int lo_settings_load_env(lo_settings *s, lo_error *err)
+{
+    for (const lo_setting_def *d = lo_settings_defs; d->name; d++) {
+        char env[80] = "LANDOPT_";
+        size_t k = strlen(env);
+        for (const char *c = d->name; *c && k + 1 < sizeof env; c++)
+            env[k++] = (char)toupper((unsigned char)*c);
+        env[k] = 0;
+        const char *v = getenv(env);
+        if (!v) continue;
+        int rc = lo_setting_apply(s, d, v, err);
+        if (rc) return rc;
+    }
+    return 0;
+}
+
+int lo_settings_load(lo_settings *s, int argc, char **argv, int *help, lo_error *err)
+{
+    *help = 0;
+    lo_settings_defaults(s);
+    const char *config = getenv("LANDOPT_CONFIG");
+    for (int i = 1; i < argc; i++) {
+        if (!strcmp(argv[i], "--help") || !strcmp(argv[i], "-h")) {
+            *help = 1;
+            return 0;
+        }
+        if (!strcmp(argv[i], "--config") && i + 1 < argc)
+            config = argv[i + 1];
+        else if (!strncmp(argv[i], "--config=", 9))
+            config = argv[i] + 9;
+    }
+    int rc;
+    if (config && *config && (rc = lo_settings_load_file(s, config, err)) != 0) return rc;
+    if ((rc = lo_settings_load_env(s, err)) != 0) return rc;
+    for (int i = 1; i < argc; i++) {
+        const char *a = argv[i];
+        if (strncmp(a, "--", 2) != 0)
+            return lo_error_set(err, LO_EINVAL, "", "unexpected argument '%s'", a);
+        char name[128];
+        const char *value;
+        const char *eq = strchr(a, '=');
+        if (eq) {
+            snprintf(name, sizeof name, "%.*s", (int)(eq - a - 2), a + 2);
+            value = eq + 1;
+        } else {
+            snprintf(name, sizeof name, "%s", a + 2);
+            if (i + 1 >= argc) return lo_error_set(err, LO_EINVAL, "", "flag %s needs a value", a);
+            value = argv[++i];
+        }
+        if (!strcmp(name, "config")) continue;
+        if ((rc = lo_settings_set(s, name, value, err)) != 0) return rc;
+    }
+    return 0;
+}
+
+void lo_settings_help(FILE *out, const char *prog)
+{
+    fprintf(out,
+            "Usage: %s [--config FILE] [--NAME VALUE]...\n\n"
+            "landoptd, the landopt job service (HTTP API after OGC API - Processes; see /api).\n"
+            "Starts with no configuration at all: http://127.0.0.1:8080, data in ./landopt-data,\n"
+            "2 worker processes, no authentication (loopback only).\n\n"
+            "Every setting is a flag --NAME VALUE (or --NAME=VALUE), an environment variable\n"
+            "LANDOPT_NAME and a line 'NAME = VALUE' of the config file given by --config FILE or\n"
+            "LANDOPT_CONFIG ('#' comments). Flags override the environment, which overrides the\n"
+            "file, which overrides the defaults.\n\nSettings:\n",
+            prog);
+    for (const lo_setting_def *d = lo_settings_defs; d->name; d++) {
+        char env[80] = "LANDOPT_";
+        size_t k = strlen(env);
+        for (const char *c = d->name; *c && k + 1 < sizeof env; c++)
+            env[k++] = (char)toupper((unsigned char)*c);
+        env[k] = 0;
+        fprintf(out, "  --%-24s %s\n", d->name, d->doc);
+        if (d->type == LO_SET_STR)
+            fprintf(out, "  %-26s env %s, default \"%s\"\n", "", env, d->def);
+        else
+            fprintf(out, "  %-26s env %s, default %s, range %.15g..%.15g%s%s\n", "", env, d->def,
+                    d->min, d->max, *d->unit ? " " : "", d->unit);
+    }
+    fprintf(out, "\nSignals: SIGTERM/SIGINT stop accepting, let running solves finish within\n"
+                 "shutdown_grace_s, re-queue the rest and exit 0.\n"
+                 "Logs: one JSON object per line on stderr.\n");
+}

@@ -1,0 +1,673 @@
+/*
+ * store.c: the SQLite job store (see store.h for the states and the durability rule).
+ *
+ * Schema (version 1):
+ *   jobs(seq PK, id UNIQUE, process, owner, status, inputs, created, started, finished, updated,
+ *        progress, message, idem_key, attempts, result_status)
+ *   results(job_id PK -> jobs.id, body, created, expired)
+ * Times are seconds since the epoch (REAL). A unique index on (owner, idem_key) makes a retried
+ * POST with the same Idempotency-Key find its first job even under concurrent retries, because the
+ * check and the insert share one BEGIN IMMEDIATE transaction.
+ */
+#include "store.h"
+
+#include <fcntl.h>
+#include <pthread.h>
+#include <sqlite3.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+#include "log.h"
+
+const char *const lo_job_statuses[5] = {"accepted", "running", "successful", "failed", "dismissed"};
+
+struct lo_store {
+    sqlite3 *db;
+    pthread_mutex_t mu;
+    char last_owner[LO_OWNER_MAX]; /* the owner served last, for round-robin */
+};
+
+static const char *lo_store_schema =
+    "CREATE TABLE IF NOT EXISTS jobs ("
+    " seq INTEGER PRIMARY KEY AUTOINCREMENT, id TEXT NOT NULL UNIQUE, process TEXT NOT NULL,"
+    " owner TEXT NOT NULL, status TEXT NOT NULL, inputs TEXT NOT NULL, created REAL NOT NULL,"
+    " started REAL, finished REAL, updated REAL NOT NULL, progress REAL NOT NULL DEFAULT 0,"
+    " message TEXT NOT NULL DEFAULT '', idem_key TEXT, attempts INTEGER NOT NULL DEFAULT 0,"
+    " result_status TEXT NOT NULL DEFAULT '');"
+    "CREATE UNIQUE INDEX IF NOT EXISTS jobs_idem ON jobs(owner, idem_key)"
+    " WHERE idem_key IS NOT NULL;"
+    "CREATE INDEX IF NOT EXISTS jobs_queue ON jobs(status, owner, seq);"
+    "CREATE TABLE IF NOT EXISTS results ("
+    " job_id TEXT PRIMARY KEY REFERENCES jobs(id), body TEXT, created REAL NOT NULL,"
+    " expired INTEGER NOT NULL DEFAULT 0);"
+    "PRAGMA user_version = 1;";
+
+static int lo_store_fail(lo_store *st, lo_error *err, const char *what)
+{
+    const char *m = st && st->db ? sqlite3_errmsg(st->db) : "no database";
+    return lo_error_set(err, LO_EIO, "", "job store: %s: %s", what, m);
+}
+
+void lo_job_row_cleanup(lo_job_row *row)
+{
+    if (!row) return;
+    free(row->inputs);
+    row->inputs = NULL;
+}
+
+void lo_store_new_id(char out[LO_JOB_ID_MAX])
+{
+    unsigned char b[16];
+    int fd = open("/dev/urandom", O_RDONLY | O_CLOEXEC);
+    ssize_t got = fd >= 0 ? read(fd, b, sizeof b) : -1;
+    if (fd >= 0) close(fd);
+    if (got != (ssize_t)sizeof b) {
+        /* fall back to time and address bits: ids stay unique within one daemon */
+        double t = lo_mono() * 1e9;
+        unsigned long long x = (unsigned long long)t ^ (unsigned long long)(size_t)out;
+        for (int i = 0; i < 16; i++) {
+            x = x * 6364136223846793005ULL + 1442695040888963407ULL;
+            b[i] = (unsigned char)(x >> 56);
+        }
+    }
+    b[6] = (unsigned char)((b[6] & 0x0f) | 0x40);
+    b[8] = (unsigned char)((b[8] & 0x3f) | 0x80);
+    snprintf(out, LO_JOB_ID_MAX,
+             "%02x%02x%02x%02x-%02x%02x-%02x%02x-%02x%02x-%02x%02x%02x%02x%02x%02x", b[0], b[1],
+             b[2], b[3], b[4], b[5], b[6], b[7], b[8], b[9], b[10], b[11], b[12], b[13], b[14],
+             b[15]);
+}
+
+int lo_store_open(const char *path, lo_store **out, lo_error *err)
+{
+    lo_store *st = calloc(1, sizeof *st);
+    if (!st) return lo_error_set(err, LO_ENOMEM, "", "out of memory opening the job store");
+    pthread_mutex_init(&st->mu, NULL);
+    int flags = SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE | SQLITE_OPEN_NOMUTEX;
+    if (sqlite3_open_v2(path, &st->db, flags, NULL) != SQLITE_OK) {
+        int rc = lo_store_fail(st, err, path);
+        lo_store_close(st);
+        return rc;
+    }
+    sqlite3_busy_timeout(st->db, 5000);
+    char *msg = NULL;
+    const char *pragmas = "PRAGMA journal_mode=WAL; PRAGMA synchronous=FULL;"
+                          " PRAGMA foreign_keys=ON;";
+    if (sqlite3_exec(st->db, pragmas, NULL, NULL, &msg) != SQLITE_OK ||
+        sqlite3_exec(st->db, lo_store_schema, NULL, NULL, &msg) != SQLITE_OK) {
+        int rc = lo_error_set(err, LO_EIO, "", "job store %s: %s", path, msg ? msg : "?");
+        sqlite3_free(msg);
+        lo_store_close(st);
+        return rc;
+    }
+    *out = st;
+    return 0;
+}
+
+void lo_store_close(lo_store *st)
+{
+    if (!st) return;
+    if (st->db) sqlite3_close(st->db);
+    pthread_mutex_destroy(&st->mu);
+    free(st);
+}
+
+static int lo_exec(lo_store *st, const char *sql)
+{
+    return sqlite3_exec(st->db, sql, NULL, NULL, NULL) == SQLITE_OK ? 0 : -1;
+}
+
+static int lo_begin(lo_store *st)
+{
+    return lo_exec(st, "BEGIN IMMEDIATE");
+}
+
+static int lo_commit(lo_store *st)
+{
+    if (lo_exec(st, "COMMIT") == 0) return 0;
+    lo_exec(st, "ROLLBACK");
+    return -1;
+}
+
+static void lo_rollback(lo_store *st)
+{
+    lo_exec(st, "ROLLBACK");
+}
+
+static sqlite3_stmt *lo_prep(lo_store *st, const char *sql)
+{
+    sqlite3_stmt *s = NULL;
+    if (sqlite3_prepare_v2(st->db, sql, -1, &s, NULL) != SQLITE_OK) return NULL;
+    return s;
+}
+
+static void lo_col_text(sqlite3_stmt *s, int i, char *dst, size_t cap)
+{
+    const unsigned char *t = sqlite3_column_text(s, i);
+    snprintf(dst, cap, "%s", t ? (const char *)t : "");
+}
+
+#define LO_ROW_COLUMNS                                                                             \
+    "j.seq, j.id, j.process, j.owner, j.status, j.created, j.started, j.finished, j.updated,"      \
+    " j.progress, j.message, j.result_status, j.attempts, (r.job_id IS NOT NULL),"                 \
+    " COALESCE(r.expired, 0), j.inputs"
+#define LO_ROW_FROM " FROM jobs j LEFT JOIN results r ON r.job_id = j.id "
+
+static void lo_row_read(sqlite3_stmt *s, lo_job_row *row, int with_inputs)
+{
+    memset(row, 0, sizeof *row);
+    row->seq = sqlite3_column_int64(s, 0);
+    lo_col_text(s, 1, row->id, sizeof row->id);
+    lo_col_text(s, 2, row->process, sizeof row->process);
+    lo_col_text(s, 3, row->owner, sizeof row->owner);
+    lo_col_text(s, 4, row->status, sizeof row->status);
+    row->created = sqlite3_column_double(s, 5);
+    row->started = sqlite3_column_double(s, 6);
+    row->finished = sqlite3_column_double(s, 7);
+    row->updated = sqlite3_column_double(s, 8);
+    row->progress = sqlite3_column_double(s, 9);
+    lo_col_text(s, 10, row->message, sizeof row->message);
+    lo_col_text(s, 11, row->result_status, sizeof row->result_status);
+    row->attempts = sqlite3_column_int(s, 12);
+    row->has_result = sqlite3_column_int(s, 13);
+    row->result_expired = sqlite3_column_int(s, 14);
+    if (with_inputs) {
+        const unsigned char *t = sqlite3_column_text(s, 15);
+        row->inputs = strdup(t ? (const char *)t : "{}");
+    }
+}
+
+int lo_store_recover(lo_store *st, int *requeued, lo_error *err)
+{
+    pthread_mutex_lock(&st->mu);
+    int rc = 0;
+    if (lo_begin(st)) {
+        rc = lo_store_fail(st, err, "recover");
+        goto out;
+    }
+    sqlite3_stmt *s = lo_prep(st, "UPDATE jobs SET status='accepted', started=NULL, progress=0,"
+                                  " message='re-queued after a restart', updated=?1"
+                                  " WHERE status='running'");
+    if (!s) {
+        lo_rollback(st);
+        rc = lo_store_fail(st, err, "recover");
+        goto out;
+    }
+    sqlite3_bind_double(s, 1, lo_now());
+    int ok = sqlite3_step(s) == SQLITE_DONE;
+    sqlite3_finalize(s);
+    if (requeued) *requeued = sqlite3_changes(st->db);
+    if (!ok || lo_commit(st)) {
+        if (!ok) lo_rollback(st);
+        rc = lo_store_fail(st, err, "recover");
+    }
+out:
+    pthread_mutex_unlock(&st->mu);
+    return rc;
+}
+
+static int lo_get_locked(lo_store *st, const char *id, int with_inputs, lo_job_row *row)
+{
+    sqlite3_stmt *s = lo_prep(st, "SELECT " LO_ROW_COLUMNS LO_ROW_FROM "WHERE j.id = ?1");
+    if (!s) return -1;
+    sqlite3_bind_text(s, 1, id, -1, SQLITE_TRANSIENT);
+    int rc = sqlite3_step(s);
+    if (rc == SQLITE_ROW) {
+        lo_row_read(s, row, with_inputs);
+        rc = 1;
+    } else {
+        rc = rc == SQLITE_DONE ? 0 : -1;
+    }
+    sqlite3_finalize(s);
+    return rc;
+}
+
+static long lo_count_queued_locked(lo_store *st, const char *owner)
+{
+    sqlite3_stmt *s = lo_prep(st, "SELECT COUNT(*) FROM jobs WHERE status='accepted' AND owner=?1");
+    if (!s) return -1;
+    sqlite3_bind_text(s, 1, owner, -1, SQLITE_TRANSIENT);
+    long n = sqlite3_step(s) == SQLITE_ROW ? (long)sqlite3_column_int64(s, 0) : -1;
+    sqlite3_finalize(s);
+    return n;
+}
+
+int lo_store_insert(lo_store *st, lo_job_row *row, const char *idem, int max_queued, int *existing,
+                    lo_error *err)
+{
+    *existing = 0;
+    pthread_mutex_lock(&st->mu);
+    int rc = 0;
+    if (lo_begin(st)) {
+        rc = lo_store_fail(st, err, "insert");
+        goto out;
+    }
+    if (idem && *idem) {
+        sqlite3_stmt *s = lo_prep(st, "SELECT id FROM jobs WHERE owner=?1 AND idem_key=?2");
+        if (!s) goto fail;
+        sqlite3_bind_text(s, 1, row->owner, -1, SQLITE_TRANSIENT);
+        sqlite3_bind_text(s, 2, idem, -1, SQLITE_TRANSIENT);
+        char id[LO_JOB_ID_MAX] = "";
+        if (sqlite3_step(s) == SQLITE_ROW) lo_col_text(s, 0, id, sizeof id);
+        sqlite3_finalize(s);
+        if (*id) {
+            char *inputs = row->inputs;
+            row->inputs = NULL;
+            int g = lo_get_locked(st, id, 0, row);
+            row->inputs = inputs;
+            lo_rollback(st);
+            if (g != 1)
+                rc = lo_store_fail(st, err, "idempotency lookup");
+            else
+                *existing = 1;
+            goto out;
+        }
+    }
+    long q = lo_count_queued_locked(st, row->owner);
+    if (q < 0) goto fail;
+    if (q >= max_queued) {
+        lo_rollback(st);
+        rc = lo_error_set(err, LO_EBUSY, "",
+                          "owner %s already has %ld queued jobs (the limit is %d); wait for some "
+                          "to start or cancel some",
+                          row->owner, q, max_queued);
+        goto out;
+    }
+    sqlite3_stmt *s = lo_prep(st, "INSERT INTO jobs(id, process, owner, status, inputs, created,"
+                                  " updated, idem_key) VALUES(?1, ?2, ?3, 'accepted', ?4, ?5, ?5,"
+                                  " ?6)");
+    if (!s) goto fail;
+    double now = lo_now();
+    sqlite3_bind_text(s, 1, row->id, -1, SQLITE_TRANSIENT);
+    sqlite3_bind_text(s, 2, row->process, -1, SQLITE_TRANSIENT);
+    sqlite3_bind_text(s, 3, row->owner, -1, SQLITE_TRANSIENT);
+    sqlite3_bind_text(s, 4, row->inputs ? row->inputs : "{}", -1, SQLITE_TRANSIENT);
+    sqlite3_bind_double(s, 5, now);
+    if (idem && *idem)
+        sqlite3_bind_text(s, 6, idem, -1, SQLITE_TRANSIENT);
+    else
+        sqlite3_bind_null(s, 6);
+    int ok = sqlite3_step(s) == SQLITE_DONE;
+    sqlite3_finalize(s);
+    if (!ok) goto fail;
+    row->seq = sqlite3_last_insert_rowid(st->db);
+    if (lo_commit(st)) {
+        rc = lo_store_fail(st, err, "insert commit");
+        goto out;
+    }
+    snprintf(row->status, sizeof row->status, "accepted");
+    row->created = row->updated = now;
+    goto out;
+fail:
+    rc = lo_store_fail(st, err, "insert");
+    lo_rollback(st);
+out:
+    pthread_mutex_unlock(&st->mu);
+    return rc;
+}
+
+int lo_store_get(lo_store *st, const char *id, int with_inputs, lo_job_row *row, lo_error *err)
+{
+    pthread_mutex_lock(&st->mu);
+    int g = lo_get_locked(st, id, with_inputs, row);
+    int rc = 0;
+    if (g < 0)
+        rc = lo_store_fail(st, err, "get");
+    else if (g == 0)
+        rc = lo_error_set(err, LO_ENOTFOUND, "", "no job with id '%s'", id);
+    pthread_mutex_unlock(&st->mu);
+    return rc;
+}
+
+int lo_store_list(lo_store *st, const char *status, const char *owner, int limit, int offset,
+                  lo_job_row *rows, int *n, int *total, lo_error *err)
+{
+    *n = 0;
+    *total = 0;
+    pthread_mutex_lock(&st->mu);
+    int rc = 0;
+    sqlite3_stmt *c = lo_prep(st, "SELECT COUNT(*) FROM jobs WHERE (?1 IS NULL OR status=?1)"
+                                  " AND (?2 IS NULL OR owner=?2)");
+    sqlite3_stmt *s = lo_prep(st, "SELECT " LO_ROW_COLUMNS LO_ROW_FROM
+                                  "WHERE (?1 IS NULL OR j.status=?1) AND (?2 IS NULL OR "
+                                  "j.owner=?2) ORDER BY j.seq DESC LIMIT ?3 OFFSET ?4");
+    if (!c || !s) {
+        rc = lo_store_fail(st, err, "list");
+        goto out;
+    }
+    sqlite3_stmt *both[2] = {c, s};
+    for (int k = 0; k < 2; k++) {
+        if (status) sqlite3_bind_text(both[k], 1, status, -1, SQLITE_TRANSIENT);
+        if (owner) sqlite3_bind_text(both[k], 2, owner, -1, SQLITE_TRANSIENT);
+    }
+    if (sqlite3_step(c) == SQLITE_ROW) *total = sqlite3_column_int(c, 0);
+    sqlite3_bind_int(s, 3, limit);
+    sqlite3_bind_int(s, 4, offset);
+    while (*n < limit && sqlite3_step(s) == SQLITE_ROW)
+        lo_row_read(s, &rows[(*n)++], 0);
+out:
+    sqlite3_finalize(c);
+    sqlite3_finalize(s);
+    pthread_mutex_unlock(&st->mu);
+    return rc;
+}
+
+int lo_store_claim(lo_store *st, lo_job_row *row, lo_error *err)
+{
+    pthread_mutex_lock(&st->mu);
+    int rc = 0;
+    if (lo_begin(st)) {
+        rc = lo_store_fail(st, err, "claim");
+        goto out;
+    }
+    sqlite3_stmt *s =
+        lo_prep(st, "SELECT id FROM jobs WHERE status='accepted' AND owner = COALESCE("
+                    " (SELECT MIN(owner) FROM jobs WHERE status='accepted' AND owner > ?1),"
+                    " (SELECT MIN(owner) FROM jobs WHERE status='accepted')) ORDER BY seq LIMIT 1");
+    if (!s) goto fail;
+    sqlite3_bind_text(s, 1, st->last_owner, -1, SQLITE_TRANSIENT);
+    char id[LO_JOB_ID_MAX] = "";
+    if (sqlite3_step(s) == SQLITE_ROW) lo_col_text(s, 0, id, sizeof id);
+    sqlite3_finalize(s);
+    if (!*id) {
+        lo_rollback(st);
+        goto out;
+    }
+    s = lo_prep(st, "UPDATE jobs SET status='running', started=?2, updated=?2, progress=0,"
+                    " message='running', attempts=attempts+1 WHERE id=?1");
+    if (!s) goto fail;
+    sqlite3_bind_text(s, 1, id, -1, SQLITE_TRANSIENT);
+    sqlite3_bind_double(s, 2, lo_now());
+    int ok = sqlite3_step(s) == SQLITE_DONE;
+    sqlite3_finalize(s);
+    if (!ok) goto fail;
+    if (lo_get_locked(st, id, 1, row) != 1) goto fail;
+    if (lo_commit(st)) {
+        lo_job_row_cleanup(row);
+        rc = lo_store_fail(st, err, "claim commit");
+        goto out;
+    }
+    snprintf(st->last_owner, sizeof st->last_owner, "%s", row->owner);
+    rc = 1;
+    goto out;
+fail:
+    rc = lo_store_fail(st, err, "claim");
+    lo_rollback(st);
+out:
+    pthread_mutex_unlock(&st->mu);
+    return rc;
+}
+
+/* One UPDATE in its own transaction; binds: ?1 id, then the given texts/doubles. */
+static int lo_update(lo_store *st, const char *sql, const char *id, double d2, const char *t3,
+                     lo_error *err, const char *what)
+{
+    pthread_mutex_lock(&st->mu);
+    int rc = 0;
+    sqlite3_stmt *s = NULL;
+    if (lo_begin(st) || !(s = lo_prep(st, sql))) {
+        if (s == NULL) lo_rollback(st);
+        rc = lo_store_fail(st, err, what);
+        goto out;
+    }
+    sqlite3_bind_text(s, 1, id, -1, SQLITE_TRANSIENT);
+    sqlite3_bind_double(s, 2, d2);
+    if (t3)
+        sqlite3_bind_text(s, 3, t3, -1, SQLITE_TRANSIENT);
+    else
+        sqlite3_bind_null(s, 3);
+    sqlite3_bind_double(s, 4, lo_now());
+    int ok = sqlite3_step(s) == SQLITE_DONE;
+    sqlite3_finalize(s);
+    if (!ok) {
+        lo_rollback(st);
+        rc = lo_store_fail(st, err, what);
+    } else if (lo_commit(st)) {
+        rc = lo_store_fail(st, err, what);
+    }
+out:
+    pthread_mutex_unlock(&st->mu);
+    return rc;
+}
+
+int lo_store_progress(lo_store *st, const char *id, double progress, const char *message,
+                      lo_error *err)
+{
+    return lo_update(st,
+                     "UPDATE jobs SET progress=?2, message=COALESCE(?3, message), updated=?4"
+                     " WHERE id=?1 AND status='running'",
+                     id, progress, message, err, "progress");
+}
+
+int lo_store_requeue(lo_store *st, const char *id, lo_error *err)
+{
+    return lo_update(st,
+                     "UPDATE jobs SET status='accepted', started=NULL, progress=?2,"
+                     " message=COALESCE(?3, message), updated=?4 WHERE id=?1 AND status='running'",
+                     id, 0.0, "re-queued at shutdown", err, "requeue");
+}
+
+int lo_store_finish(lo_store *st, const char *id, const char *status, const char *message,
+                    const char *result, const char *result_status, lo_error *err)
+{
+    pthread_mutex_lock(&st->mu);
+    int rc = 0;
+    double now = lo_now();
+    if (lo_begin(st)) {
+        rc = lo_store_fail(st, err, "finish");
+        goto out;
+    }
+    sqlite3_stmt *s = NULL;
+    if (result) {
+        s = lo_prep(st, "INSERT OR REPLACE INTO results(job_id, body, created, expired)"
+                        " VALUES(?1, ?2, ?3, 0)");
+        if (!s) goto fail;
+        sqlite3_bind_text(s, 1, id, -1, SQLITE_TRANSIENT);
+        sqlite3_bind_text(s, 2, result, -1, SQLITE_STATIC);
+        sqlite3_bind_double(s, 3, now);
+        int ok = sqlite3_step(s) == SQLITE_DONE;
+        sqlite3_finalize(s);
+        if (!ok) goto fail;
+    }
+    s = lo_prep(st, "UPDATE jobs SET status=?2, message=?3, result_status=?4, finished=?5,"
+                    " updated=?5, progress=CASE WHEN ?2='successful' THEN 100 ELSE progress END"
+                    " WHERE id=?1");
+    if (!s) goto fail;
+    sqlite3_bind_text(s, 1, id, -1, SQLITE_TRANSIENT);
+    sqlite3_bind_text(s, 2, status, -1, SQLITE_TRANSIENT);
+    sqlite3_bind_text(s, 3, message ? message : "", -1, SQLITE_TRANSIENT);
+    sqlite3_bind_text(s, 4, result_status ? result_status : "", -1, SQLITE_TRANSIENT);
+    sqlite3_bind_double(s, 5, now);
+    int ok = sqlite3_step(s) == SQLITE_DONE;
+    sqlite3_finalize(s);
+    if (!ok) goto fail;
+    if (lo_commit(st)) rc = lo_store_fail(st, err, "finish commit");
+    goto out;
+fail:
+    rc = lo_store_fail(st, err, "finish");
+    lo_rollback(st);
+out:
+    pthread_mutex_unlock(&st->mu);
+    return rc;
+}
+
+int lo_store_dismiss(lo_store *st, const char *id, char was[LO_STATUS_MAX], lo_error *err)
+{
+    pthread_mutex_lock(&st->mu);
+    int rc = 0;
+    lo_job_row row;
+    if (lo_begin(st)) {
+        rc = lo_store_fail(st, err, "dismiss");
+        goto out;
+    }
+    int g = lo_get_locked(st, id, 0, &row);
+    if (g != 1) {
+        lo_rollback(st);
+        rc = g < 0 ? lo_store_fail(st, err, "dismiss")
+                   : lo_error_set(err, LO_ENOTFOUND, "", "no job with id '%s'", id);
+        goto out;
+    }
+    snprintf(was, LO_STATUS_MAX, "%s", row.status);
+    if (strcmp(row.status, "accepted") != 0) {
+        lo_rollback(st);
+        goto out;
+    }
+    sqlite3_stmt *s = lo_prep(st, "UPDATE jobs SET status='dismissed', message='dismissed before"
+                                  " it started', finished=?2, updated=?2 WHERE id=?1");
+    if (!s) {
+        lo_rollback(st);
+        rc = lo_store_fail(st, err, "dismiss");
+        goto out;
+    }
+    sqlite3_bind_text(s, 1, id, -1, SQLITE_TRANSIENT);
+    sqlite3_bind_double(s, 2, lo_now());
+    int ok = sqlite3_step(s) == SQLITE_DONE;
+    sqlite3_finalize(s);
+    if (!ok) {
+        lo_rollback(st);
+        rc = lo_store_fail(st, err, "dismiss");
+    } else if (lo_commit(st)) {
+        rc = lo_store_fail(st, err, "dismiss commit");
+    }
+out:
+    pthread_mutex_unlock(&st->mu);
+    return rc;
+}
+
+int lo_store_result(lo_store *st, const char *id, char **json, lo_error *err)
+{
+    *json = NULL;
+    pthread_mutex_lock(&st->mu);
+    int rc = 0;
+    sqlite3_stmt *s = lo_prep(st, "SELECT body, expired FROM results WHERE job_id=?1");
+    if (!s) {
+        rc = lo_store_fail(st, err, "result");
+        goto out;
+    }
+    sqlite3_bind_text(s, 1, id, -1, SQLITE_TRANSIENT);
+    if (sqlite3_step(s) == SQLITE_ROW) {
+        if (sqlite3_column_int(s, 1)) {
+            rc = lo_error_set(err, LO_EGONE, "",
+                              "the result of job %s passed its retention time and was deleted", id);
+        } else {
+            const unsigned char *t = sqlite3_column_text(s, 0);
+            *json = strdup(t ? (const char *)t : "null");
+            if (!*json) rc = lo_error_set(err, LO_ENOMEM, "", "out of memory reading a result");
+        }
+    } else {
+        rc = lo_error_set(err, LO_ENOTFOUND, "", "job %s has no result", id);
+    }
+    sqlite3_finalize(s);
+out:
+    pthread_mutex_unlock(&st->mu);
+    return rc;
+}
+
+int lo_store_expire(lo_store *st, double before, int *n, lo_error *err)
+{
+    if (n) *n = 0;
+    pthread_mutex_lock(&st->mu);
+    int rc = 0;
+    sqlite3_stmt *s = NULL;
+    if (lo_begin(st) ||
+        !(s = lo_prep(st, "UPDATE results SET body=NULL, expired=1 WHERE expired=0 AND job_id IN"
+                          " (SELECT id FROM jobs WHERE finished IS NOT NULL AND finished < ?1)"))) {
+        lo_rollback(st);
+        rc = lo_store_fail(st, err, "expire");
+        goto out;
+    }
+    sqlite3_bind_double(s, 1, before);
+    int ok = sqlite3_step(s) == SQLITE_DONE;
+    sqlite3_finalize(s);
+    if (n) *n = sqlite3_changes(st->db);
+    if (!ok) {
+        lo_rollback(st);
+        rc = lo_store_fail(st, err, "expire");
+    } else if (lo_commit(st)) {
+        rc = lo_store_fail(st, err, "expire commit");
+    }
+out:
+    pthread_mutex_unlock(&st->mu);
+    return rc;
+}
+
+int lo_store_counts(lo_store *st, long counts[5], lo_error *err)
+{
+    memset(counts, 0, 5 * sizeof counts[0]);
+    pthread_mutex_lock(&st->mu);
+    int rc = 0;
+    sqlite3_stmt *s = lo_prep(st, "SELECT status, COUNT(*) FROM jobs GROUP BY status");
+    if (!s) rc = lo_store_fail(st, err, "counts");
+    while (s && sqlite3_step(s) == SQLITE_ROW) {
+        const char *t = (const char *)sqlite3_column_text(s, 0);
+        for (int i = 0; i < 5; i++)
+            if (t && !strcmp(t, lo_job_statuses[i])) counts[i] = (long)sqlite3_column_int64(s, 1);
+    }
+    sqlite3_finalize(s);
+    pthread_mutex_unlock(&st->mu);
+    return rc;
+}
+
+int lo_store_queued_by(lo_store *st, const char *owner, long *n, lo_error *err)
+{
+    pthread_mutex_lock(&st->mu);
+    *n = lo_count_queued_locked(st, owner);
+    int rc = *n < 0 ? lo_store_fail(st, err, "queued") : 0;
+    pthread_mutex_unlock(&st->mu);
+    return rc;
+}
+
+/* Round-robin rank of an owner relative to the last served one: owners after it come first. */
+static int lo_owner_before(const char *a, const char *b, const char *last)
+{
+    int ka = strcmp(a, last) > 0 ? 0 : 1, kb = strcmp(b, last) > 0 ? 0 : 1;
+    if (ka != kb) return ka < kb;
+    return strcmp(a, b) < 0;
+}
+
+int lo_store_queue_position(lo_store *st, const char *id, long *pos, lo_error *err)
+{
+    *pos = 0;
+    pthread_mutex_lock(&st->mu);
+    int rc = 0;
+    lo_job_row row;
+    int g = lo_get_locked(st, id, 0, &row);
+    if (g != 1 || strcmp(row.status, "accepted") != 0) {
+        if (g < 0) rc = lo_store_fail(st, err, "position");
+        goto out;
+    }
+    /* k: jobs of the same owner ahead of this one. Under round-robin (no new arrivals) every
+     * other owner o runs min(n_o, k + 1) jobs first if it comes before this owner in the cycle,
+     * min(n_o, k) if after. */
+    sqlite3_stmt *s = lo_prep(st, "SELECT COUNT(*) FROM jobs WHERE status='accepted' AND owner=?1"
+                                  " AND seq < ?2");
+    if (!s) {
+        rc = lo_store_fail(st, err, "position");
+        goto out;
+    }
+    sqlite3_bind_text(s, 1, row.owner, -1, SQLITE_TRANSIENT);
+    sqlite3_bind_int64(s, 2, row.seq);
+    long k = sqlite3_step(s) == SQLITE_ROW ? (long)sqlite3_column_int64(s, 0) : 0;
+    sqlite3_finalize(s);
+    long ahead = k;
+    s = lo_prep(st, "SELECT owner, COUNT(*) FROM jobs WHERE status='accepted' AND owner != ?1"
+                    " GROUP BY owner");
+    if (!s) {
+        rc = lo_store_fail(st, err, "position");
+        goto out;
+    }
+    sqlite3_bind_text(s, 1, row.owner, -1, SQLITE_TRANSIENT);
+    while (sqlite3_step(s) == SQLITE_ROW) {
+        const char *o = (const char *)sqlite3_column_text(s, 0);
+        long n = (long)sqlite3_column_int64(s, 1);
+        long share = lo_owner_before(o ? o : "", row.owner, st->last_owner) ? k + 1 : k;
+        ahead += n < share ? n : share;
+    }
+    sqlite3_finalize(s);
+    *pos = ahead + 1;
+out:
+    pthread_mutex_unlock(&st->mu);
+    return rc;
+}

@@ -1,0 +1,106 @@
+/*
+ * store.h: the durable job store of landoptd (SQLite, one file in the data directory).
+ *
+ * A job row moves accepted -> running -> successful | failed | dismissed (OGC API - Processes
+ * status codes); a running job may go back to accepted (restart after a crash, shutdown). The
+ * result is written in the same transaction as the final status, so a job is never successful
+ * without its result. Writes are BEGIN IMMEDIATE transactions in WAL mode with synchronous=FULL
+ * (a committed job or result survives kill -9 and power loss); readers never block the writer.
+ *
+ * Fair order: the next job to run is the oldest accepted job of the owner that follows the last
+ * served owner in name order (round-robin over owners with queued jobs, FIFO within an owner).
+ *
+ * One lo_store is shared by the HTTP threads and the pool thread; every call takes its mutex.
+ */
+#ifndef LO_STORE_H
+#define LO_STORE_H
+
+#include <stddef.h>
+
+#include "lo_error.h"
+
+typedef struct lo_store lo_store;
+
+#define LO_JOB_ID_MAX  40
+#define LO_OWNER_MAX   64
+#define LO_PROCESS_MAX 32
+#define LO_STATUS_MAX  16
+#define LO_IDEM_MAX    128
+
+typedef struct lo_job_row {
+    long long seq;                /* insertion order */
+    char id[LO_JOB_ID_MAX];       /* UUID text */
+    char process[LO_PROCESS_MAX]; /* track | minimize_acl | study | sweep | selftest */
+    char owner[LO_OWNER_MAX];
+    char status[LO_STATUS_MAX]; /* accepted | running | successful | failed | dismissed */
+    double created, started, finished, updated; /* [s since the epoch], 0 = not yet */
+    double progress;                            /* [0, 100] */
+    char message[512];
+    char result_status[LO_STATUS_MAX]; /* the result document's status, "" if none */
+    int attempts;                      /* times started */
+    int has_result;                    /* a result is stored */
+    int result_expired;                /* the result passed its retention time */
+    char *inputs;                      /* the job document (JSON text), only when asked; owned */
+} lo_job_row;
+
+void lo_job_row_cleanup(lo_job_row *row);
+
+/* Opens (creating) the store at path (":memory:" for tests). */
+int lo_store_open(const char *path, lo_store **out, lo_error *err);
+void lo_store_close(lo_store *st);
+
+/* After a restart: running jobs become accepted again. *requeued: how many (may be NULL). */
+int lo_store_recover(lo_store *st, int *requeued, lo_error *err);
+
+/* Inserts a new accepted job (row->id/process/owner/inputs set by the caller; created is set
+ * here), unless the owner already has a job with the same idempotency key (then *existing = 1 and
+ * row receives that job) or the owner has max_queued accepted jobs (LO_EBUSY). idem may be NULL. */
+int lo_store_insert(lo_store *st, lo_job_row *row, const char *idem, int max_queued, int *existing,
+                    lo_error *err);
+
+/* The row of a job (inputs too when with_inputs). LO_ENOTFOUND if there is none. */
+int lo_store_get(lo_store *st, const char *id, int with_inputs, lo_job_row *row, lo_error *err);
+
+/* Rows by filter (status, owner: NULL = any), newest first. rows: caller array of cap entries;
+ * *n rows written, *total matching rows. */
+int lo_store_list(lo_store *st, const char *status, const char *owner, int limit, int offset,
+                  lo_job_row *rows, int *n, int *total, lo_error *err);
+
+/* Claims the next job in fair order: marks it running, stamps started, counts the attempt, and
+ * fills row (with inputs). Returns 1 when a job was claimed, 0 when the queue is empty. */
+int lo_store_claim(lo_store *st, lo_job_row *row, lo_error *err);
+
+/* Progress of a running job ([0, 100]) and its message (NULL keeps it). */
+int lo_store_progress(lo_store *st, const char *id, double progress, const char *message,
+                      lo_error *err);
+
+/* Final state of a running job and its result (JSON text or NULL), in one transaction. */
+int lo_store_finish(lo_store *st, const char *id, const char *status, const char *message,
+                    const char *result, const char *result_status, lo_error *err);
+
+/* A running job goes back to the queue (shutdown before it finished). */
+int lo_store_requeue(lo_store *st, const char *id, lo_error *err);
+
+/* Dismisses an accepted job at once (*was = "accepted"), or reports that it is running
+ * (*was = "running", nothing changed: the pool stops it), or that it is already final. */
+int lo_store_dismiss(lo_store *st, const char *id, char was[LO_STATUS_MAX], lo_error *err);
+
+/* The stored result (new malloc'd text in *json). LO_ENOTFOUND if none, LO_EGONE if expired. */
+int lo_store_result(lo_store *st, const char *id, char **json, lo_error *err);
+
+/* Drops result bodies of jobs finished before `before` [s since the epoch]; *n dropped. */
+int lo_store_expire(lo_store *st, double before, int *n, lo_error *err);
+
+/* Jobs per status: counts[0..4] for accepted, running, successful, failed, dismissed. */
+int lo_store_counts(lo_store *st, long counts[5], lo_error *err);
+/* Accepted jobs of an owner. */
+int lo_store_queued_by(lo_store *st, const char *owner, long *n, lo_error *err);
+/* 1-based position of an accepted job in the fair order (0 if it is not queued). */
+int lo_store_queue_position(lo_store *st, const char *id, long *pos, lo_error *err);
+
+/* A new random job id (UUID v4 text). */
+void lo_store_new_id(char out[LO_JOB_ID_MAX]);
+
+extern const char *const lo_job_statuses[5];
+
+#endif
