@@ -282,10 +282,88 @@ static void test_acl_cost(void)
     lo_model_destroy(m);
 }
 
+/* A static posture in the air on level ground (slope 0): shank vertical (alpha = 0), knee flexed
+ * exactly 10 deg (a knot of every table: phi_q = 19.2, phi_h = 12 deg, F0 = 8 N, F100 = 125 N),
+ * ski far above the snow, no motion. The hanging lower leg pulls on the knee with its weight:
+ * Fax = -M_sub g, Fap = 0. The quadriceps are made to pull by shortening the vasti's fibres
+ * (stretching their tendon); then the hamstrings as well. By hand, with the muscle forces the
+ * model reports (printed):
+ *   Ftf = (Fax + Fq cos 19.2 + Fh cos 12 + Fg) / cos 9,
+ *   Flig = Ftf sin 9 + Fq sin 19.2 - Fh sin 12,  F_ACL_linear = 8 + 1.17 Flig.
+ * With the default skier (printed by the test): M_sub = 11.954 kg, Fax = -117.22 N;
+ *   quadriceps: Fq = 2240.1, Fh = 23.4, Fg = 29.3 N:
+ *     Ftf = (-117.22 + 2240.1 * 0.944376 + 23.4 * 0.978148 + 29.3) / 0.987688 = 2076.1 N,
+ *     Flig = 2076.1 * 0.156434 + 2240.1 * 0.328867 - 23.4 * 0.207912 = 1056.6 N,
+ *     F_ACL_linear = 8 + 1.17 * 1056.6 = 1244.2 N;
+ *   plus hamstrings, Fh = 510.9 N: Ftf = 2558.9 N, Flig = 1030.8 N, F_ACL_linear = 1214.0 N
+ *   (at 10 deg the hamstrings' posterior pull, Fh sin 12, barely beats the extra compression
+ *   they cause on the sloped plateau, Fh cos 12 tan 9).
+ * Checks the muscle mapping (Fq = rectus femoris + vasti, Fh = hamstrings, Fg = gastrocnemius
+ * of the same side) and that the quadriceps load and the hamstrings unload the ACL. */
+static void test_static_muscles(void)
+{
+    lo_model_params p;
+    lo_model_params_default(&p);
+    p.slope = 0.0;
+    lo_model *m = NULL;
+    lo_error e;
+    ASSERT_INT_EQ(lo_model_create(&p, &m, &e), 0);
+    double q[LO_NQ] = {0}, qd[LO_NQ] = {0}, x[LO_NX], xdot[LO_NX] = {0};
+    q[LO_Q_TRUNK_TY] = 3.0; /* skis about 2 m above the snow */
+    for (int s = 0; s < 2; s++) {
+        int h = s ? LO_Q_HIP_L : LO_Q_HIP_R;
+        q[h] = 10 * DEG;
+        q[h + 1] = -10 * DEG;
+    }
+    double msub = subtree_mass(&p), g = p.gravity;
+    double cq = cos(19.2 * DEG), sq = sin(19.2 * DEG), ch = cos(12 * DEG), sh = sin(12 * DEG);
+    double c9 = cos(9 * DEG), s9 = sin(9 * DEG);
+    for (int s = 0; s < 2; s++) {
+        int base = s ? LO_M_ILIOPSOAS_L : LO_M_ILIOPSOAS_R;
+        int vas = base + (LO_M_VASTI_R - LO_M_ILIOPSOAS_R);
+        int ham = base + (LO_M_HAMSTRINGS_R - LO_M_ILIOPSOAS_R);
+        double prev = 0;
+        for (int stage = 0; stage < 2; stage++) {
+            ASSERT_INT_EQ(lo_model_equilibrium_state(m, q, qd, NULL, 0.01, x), 0);
+            x[LO_X_LCE + vas] *= 0.9;
+            if (stage) x[LO_X_LCE + ham] *= 0.9;
+            lo_model_outputs o;
+            ASSERT_INT_EQ(lo_model_outputs_eval(m, x, xdot, &o), 0);
+            const double *F = o.muscle_force;
+            double fq = F[base + 3] + F[base + 4], fh = F[base + 2], fg = F[base + 5];
+            double fax = -msub * g + o.snow_force[s][1], fap = o.snow_force[s][0];
+            double ftf = (fax + fq * cq + fh * ch + fg) / c9;
+            double flig = fap + ftf * s9 + fq * sq - fh * sh;
+            double z = 8.0 + 1.17 * flig;
+            lo_knee_loads l;
+            ASSERT_INT_EQ(lo_knee_eval(m, s, x, xdot, &l, NULL, NULL), 0);
+            printf("%s knee, %s: Fq %.1f N, Fh %.1f N, Fg %.1f N, Fax %.2f N (by hand %.2f); "
+                   "Ftf %.1f (%.1f), Flig %.2f (%.2f), F_ACL_linear %.2f (%.2f) N\n",
+                   s ? "left" : "right", stage ? "quadriceps + hamstrings" : "quadriceps", l.fq,
+                   l.fh, l.fg, l.fax, fax, l.ftf, ftf, l.flig, flig, l.f_acl_linear, z);
+            EXPECT_TRUE(fq > 300.0 && (stage || fq > 5 * (fh + fg)));
+            if (stage) EXPECT_TRUE(fh > 300.0);
+            EXPECT_NEAR(l.fq, fq, 1e-9 * fq);
+            EXPECT_NEAR(l.fh, fh, 1e-9 * (1 + fh));
+            EXPECT_NEAR(l.fg, fg, 1e-9 * (1 + fg));
+            EXPECT_NEAR(l.fax, fax, 1e-6);
+            EXPECT_NEAR(l.fap, fap, 1e-6);
+            EXPECT_NEAR(l.ftf, ftf, 1e-6 * ftf);
+            EXPECT_NEAR(l.flig, flig, 1e-6 * (1 + fabs(flig)));
+            EXPECT_NEAR(l.f_acl_linear, z, 1e-6 * (1 + fabs(z)));
+            if (stage == 0) EXPECT_TRUE(l.f_acl > 100.0);
+            if (stage == 1) EXPECT_TRUE(l.f_acl < prev);
+            prev = l.f_acl;
+        }
+    }
+    lo_model_destroy(m);
+}
+
 int main(void)
 {
     TEST_RUN(test_shank_angle);
     TEST_RUN(test_free_body_level);
+    TEST_RUN(test_static_muscles);
     TEST_RUN(test_free_body_slope);
     TEST_RUN(test_derivatives);
     TEST_RUN(test_acl_cost);
