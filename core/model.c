@@ -231,10 +231,14 @@ static void pattern_free(lo_sparse_pattern *pat)
 
 static int build_patterns(lo_model *m)
 {
-    static unsigned char mx[LO_NX * LO_NX], md[LO_NX * LO_NX], mu[LO_NX * LO_NU];
-    memset(mx, 0, sizeof(mx));
-    memset(md, 0, sizeof(md));
-    memset(mu, 0, sizeof(mu));
+    int rc = 0;
+    unsigned char *mx = calloc(LO_NX * LO_NX, 1), *md = calloc(LO_NX * LO_NX, 1),
+                  *mu = calloc(LO_NX * LO_NU, 1);
+    int *map_un = malloc(LO_NX * LO_NX * sizeof(int));
+    if (!mx || !md || !mu || !map_un) {
+        rc = LO_ENOMEM;
+        goto done;
+    }
 #define MX(r, c) mx[(r)*LO_NX + (c)] = 1
 #define MD(r, c) md[(r)*LO_NX + (c)] = 1
     for (int k = 0; k < LO_NQ; k++) {
@@ -270,11 +274,24 @@ static int build_patterns(lo_model *m)
     }
 #undef MX
 #undef MD
-    int rc;
     if ((rc = pattern_from_mask(mx, LO_NX, LO_NX, &m->pat[LO_JAC_X], m->map_x)) ||
         (rc = pattern_from_mask(md, LO_NX, LO_NX, &m->pat[LO_JAC_XDOT], m->map_xd)) ||
         (rc = pattern_from_mask(mu, LO_NX, LO_NU, &m->pat[LO_JAC_U], m->map_u)))
-        return rc;
+        goto done;
+    /* union of df/dx and df/dxdot */
+    for (int i = 0; i < LO_NX * LO_NX; i++)
+        mx[i] |= md[i];
+    if ((rc = pattern_from_mask(mx, LO_NX, LO_NX, &m->un, map_un))) goto done;
+    m->x_to_un = malloc((size_t)m->pat[LO_JAC_X].nnz * sizeof(int));
+    m->xd_to_un = malloc((size_t)m->pat[LO_JAC_XDOT].nnz * sizeof(int));
+    if (!m->x_to_un || !m->xd_to_un) {
+        rc = LO_ENOMEM;
+        goto done;
+    }
+    for (int k = 0; k < m->pat[LO_JAC_X].nnz; k++)
+        m->x_to_un[k] = map_un[m->pat[LO_JAC_X].row[k] * LO_NX + m->pat[LO_JAC_X].col[k]];
+    for (int k = 0; k < m->pat[LO_JAC_XDOT].nnz; k++)
+        m->xd_to_un[k] = map_un[m->pat[LO_JAC_XDOT].row[k] * LO_NX + m->pat[LO_JAC_XDOT].col[k]];
     /* multibody block maps */
     for (int r = 0; r < LO_NQ; r++)
         for (int c = 0; c < LO_NQ; c++) {
@@ -282,7 +299,12 @@ static int build_patterns(lo_model *m)
             m->mbmap[1][r * LO_NQ + c] = m->map_x[(LO_F_MB + r) * LO_NX + LO_X_QD + c];
             m->mbmap[2][r * LO_NQ + c] = m->map_xd[(LO_F_MB + r) * LO_NX + LO_X_QD + c];
         }
-    return 0;
+done:
+    free(mx);
+    free(md);
+    free(mu);
+    free(map_un);
+    return rc;
 }
 
 static int check_own(const lo_model_params *p, lo_error *err)
@@ -335,6 +357,9 @@ void lo_model_destroy(lo_model *m)
     if (!m) return;
     for (int i = 0; i < 3; i++)
         pattern_free(&m->pat[i]);
+    pattern_free(&m->un);
+    free(m->x_to_un);
+    free(m->xd_to_un);
     free(m);
 }
 

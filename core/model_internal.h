@@ -21,6 +21,10 @@ struct lo_model {
     int map_u[LO_NX * LO_NU];        /* (row, col) -> slot of df/du */
     int mbmap[3][LO_NQ * LO_NQ];     /* multibody blocks (q, qd -> df/dx; qdd -> df/dxdot) */
     int misses;                      /* multibody values outside the pattern (must stay 0) */
+    /* union pattern of df/dx and df/dxdot (for the Newton matrix df/dx + df/dxdot / h of
+     * implicit integration), CSC, and where each slot of the two lands in it */
+    lo_sparse_pattern un;
+    int *x_to_un, *xd_to_un; /* [pat[LO_JAC_X].nnz], [pat[LO_JAC_XDOT].nnz] */
 };
 
 /* Coordinate index of joint j (0 hip, 1 knee, 2 ankle) of muscle mus's side. */

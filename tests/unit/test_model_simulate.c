@@ -1,0 +1,362 @@
+/*
+ * test_model_simulate.c: physics of the assembled skier under forward simulation (backward Euler
+ * with KLU, core/simulate.c).
+ *
+ * - Energy: with muscles (Fmax = 0), snow damping and friction, joint and ski damping and the
+ *   boot removed, total energy (kinetic + gravity + ski springs + joint limits + snow elastic)
+ *   of a skier swinging in the air for 1 s is conserved up to a drift that shrinks with the step
+ *   (backward Euler is first order and damps: the drift is negative and ~proportional to h);
+ *   a conservative drop onto the snow loses energy only numerically, less with a smaller step.
+ *   With damping, friction, boot and passive muscles (a = 0) on, energy never rises.
+ * - Statics: an upright skier on level snow settles until the total snow normal force carries
+ *   the total weight incl. equipment.
+ * - The drop: touchdown posture, normal velocity -5.03 m/s (1.29 m equivalent landing height),
+ *   constant moderate activations (a = u = 0.5, or $LO_DROP_A): prints the normal force history,
+ *   the peak total snow normal force in body weights and its time after first contact, and the
+ *   largest force later than 10 ms after contact; checks several BW within the first ~50 ms.
+ */
+#include "lo_test.h"
+#include "model.h"
+#include "model_internal.h"
+
+#define DEG (M_PI / 180.0)
+
+static double total_energy(lo_model *m, const double *x)
+{
+    double xdot[LO_NX] = {0};
+    lo_model_outputs o;
+    lo_model_outputs_eval(m, x, xdot, &o);
+    return o.energy_kinetic + o.energy_potential;
+}
+
+static double normal_force(lo_model *m, const double *x)
+{
+    double xdot[LO_NX] = {0};
+    lo_model_outputs o;
+    lo_model_outputs_eval(m, x, xdot, &o);
+    return o.snow_force[0][1] + o.snow_force[1][1];
+}
+
+/* lowest contact point height of a state */
+static double lowest_contact(lo_model *m, const double *x)
+{
+    double xdot[LO_NX] = {0};
+    lo_model_outputs o;
+    lo_model_outputs_eval(m, x, xdot, &o);
+    double y = 1e9;
+    for (int c = 0; c < LO_NCONTACT; c++)
+        if (o.contact_point[c][1] < y) y = o.contact_point[c][1];
+    return y;
+}
+
+/* removes every dissipative element (and the boot and muscles when asked) */
+static void make_conservative(lo_model_params *p)
+{
+    p->snow.damping = 0;
+    p->snow.mu = 0;
+    p->hip_limit.b = 0;
+    p->knee_limit.b = 0;
+    p->ski.damping_time = 0;
+    p->boot_moment.k_forward = 0;
+    p->boot_moment.k_rear = 0;
+    p->boot_moment.damping = 0;
+}
+
+static void muscles_off(lo_model *m)
+{
+    /* Fmax = 0 is below the parameter table's range (1 N), so it is set on the model's own copy:
+     * the muscles then exert no force and store no energy */
+    for (int i = 0; i < LO_NMUS; i++)
+        m->p.muscles[i].fmax = 0;
+}
+
+/* the touchdown posture: knee 40 deg flexed, hip 60 deg, ankle 10 deg dorsiflexion, trunk
+ * leaning forward so that the skis are parallel to the slope */
+static void touchdown_posture(double *q)
+{
+    memset(q, 0, LO_NQ * sizeof(double));
+    for (int s = 0; s < 2; s++) {
+        int h = s ? LO_Q_HIP_L : LO_Q_HIP_R;
+        q[h] = 60 * DEG;
+        q[h + 1] = -40 * DEG;
+        q[h + 2] = 10 * DEG;
+    }
+    q[LO_Q_TRUNK_TILT] = -(60 - 40 + 10) * DEG;
+    q[LO_Q_TRUNK_TY] = 1.0;
+}
+
+static int run(lo_model *m, const double *x0, double T, double h, double u_const, double *traj,
+               int *nout)
+{
+    int n = (int)(T / h + 0.5) + 1;
+    double *t = malloc(n * sizeof(double)), *u = malloc((size_t)n * LO_NU * sizeof(double));
+    for (int k = 0; k < n; k++)
+        t[k] = k * h;
+    for (int k = 0; k < n * LO_NU; k++)
+        u[k] = u_const;
+    lo_error err;
+    int rc = lo_model_simulate(m, x0, t, n, u, traj, &err);
+    if (rc) fprintf(stderr, "simulate: %s: %s\n", lo_error_name(rc), err.text);
+    free(t);
+    free(u);
+    *nout = n;
+    return rc;
+}
+
+/* swinging in the air: joint velocities, gravity, no contact */
+static void swing_state(lo_model *m, double *x)
+{
+    double q[LO_NQ], qd[LO_NQ] = {0};
+    touchdown_posture(q);
+    q[LO_Q_TRUNK_TY] = 3.0; /* high above the snow: 1 s of fall stays above it */
+    qd[LO_Q_TRUNK_TY] = 4.0;
+    qd[LO_Q_TRUNK_TX] = 10;
+    qd[LO_Q_TRUNK_TILT] = 0.5;
+    qd[LO_Q_HIP_R] = 1.5;
+    qd[LO_Q_HIP_L] = -1.0;
+    qd[LO_Q_KNEE_R] = -1.0;
+    qd[LO_Q_KNEE_L] = 1.2;
+    qd[LO_Q_ANKLE_R] = 0.8;
+    qd[LO_Q_ANKLE_L] = -0.5;
+    memset(x, 0, LO_NX * sizeof(double));
+    memcpy(x, q, sizeof(q));
+    memcpy(x + LO_X_QD, qd, sizeof(qd));
+    for (int i = 0; i < LO_NMUS; i++)
+        x[LO_X_LCE + i] = 1;
+    (void)m;
+}
+
+static void test_energy_swing(void)
+{
+    lo_model_params p;
+    lo_model_params_default(&p);
+    make_conservative(&p);
+    lo_model *m = NULL;
+    ASSERT_INT_EQ(lo_model_create(&p, &m, NULL), 0);
+    muscles_off(m);
+    double x0[LO_NX];
+    swing_state(m, x0);
+    double E0 = total_energy(m, x0), drift[2];
+    const double hs[2] = {1e-3, 2.5e-4};
+    for (int ih = 0; ih < 2; ih++) {
+        int n = (int)(1.0 / hs[ih] + 0.5) + 1, nout;
+        double *traj = malloc((size_t)n * LO_NX * sizeof(double));
+        ASSERT_INT_EQ(run(m, x0, 1.0, hs[ih], 0, traj, &nout), 0);
+        double Emax = -1e30, Emin = 1e30;
+        for (int k = 0; k < nout; k++) {
+            double E = total_energy(m, traj + (size_t)k * LO_NX);
+            if (E > Emax) Emax = E;
+            if (E < Emin) Emin = E;
+        }
+        double E1 = total_energy(m, traj + (size_t)(nout - 1) * LO_NX);
+        EXPECT_TRUE(lowest_contact(m, traj + (size_t)(nout - 1) * LO_NX) > 0.05);
+        drift[ih] = E1 - E0;
+        fprintf(stderr, "swing, h = %g s: E0 = %.6f J, E(1 s) - E0 = %.3g J, range [%.6f, %.6f]\n",
+                hs[ih], E0, drift[ih], Emin, Emax);
+        free(traj);
+    }
+    /* first order: a 4x smaller step gives a ~4x smaller drift, and the drift is a loss (backward
+     * Euler damps), below 1e-3 of the total energy at h = 1 ms */
+    EXPECT_TRUE(fabs(drift[1]) < 0.4 * fabs(drift[0]));
+    EXPECT_TRUE(drift[0] < 0 && drift[1] < 0);
+    EXPECT_TRUE(fabs(drift[0]) < 1e-3 * fabs(E0));
+    lo_model_destroy(m);
+}
+
+static void test_energy_drop_conservative(void)
+{
+    lo_model_params p;
+    lo_model_params_default(&p);
+    make_conservative(&p);
+    p.slope = 0;
+    lo_model *m = NULL;
+    ASSERT_INT_EQ(lo_model_create(&p, &m, NULL), 0);
+    muscles_off(m);
+    double x0[LO_NX] = {0};
+    /* upright, skis 2 cm above level snow, falling at 0.5 m/s */
+    x0[LO_Q_TRUNK_TY] = 1.0;
+    for (int i = 0; i < LO_NMUS; i++)
+        x0[LO_X_LCE + i] = 1;
+    x0[LO_Q_TRUNK_TY] += 0.02 - lowest_contact(m, x0);
+    x0[LO_X_QD + LO_Q_TRUNK_TY] = -0.5;
+    x0[LO_X_QD + LO_Q_HIP_R] = 0.3;
+    double E0 = total_energy(m, x0), loss[2];
+    const double hs[2] = {4e-4, 1e-4};
+    double T = 0.3;
+    for (int ih = 0; ih < 2; ih++) {
+        int n = (int)(T / hs[ih] + 0.5) + 1, nout;
+        double *traj = malloc((size_t)n * LO_NX * sizeof(double));
+        ASSERT_INT_EQ(run(m, x0, T, hs[ih], 0, traj, &nout), 0);
+        double Eprev = E0, rise = 0, Fmax = 0;
+        for (int k = 1; k < nout; k++) {
+            double E = total_energy(m, traj + (size_t)k * LO_NX);
+            if (E - Eprev > rise) rise = E - Eprev;
+            double F = normal_force(m, traj + (size_t)k * LO_NX);
+            if (F > Fmax) Fmax = F;
+            Eprev = E;
+        }
+        loss[ih] = E0 - Eprev;
+        fprintf(stderr,
+                "conservative drop, h = %g s: E0 = %.4f J, numerical loss after %.1f s = %.4g J, "
+                "largest rise in one step %.3g J, peak normal force %.0f N\n",
+                hs[ih], E0, T, loss[ih], rise, Fmax);
+        EXPECT_TRUE(Fmax > 500); /* it did land */
+        free(traj);
+    }
+    /* the stiff contact and ski modes (h omega ~ 0.1..1) are not yet in backward Euler's
+     * asymptotic first-order regime, so a 4x smaller step gives somewhat less than 4x less loss */
+    EXPECT_TRUE(loss[1] > 0 && loss[1] < 0.6 * loss[0]);
+    EXPECT_TRUE(loss[0] < 0.02 * E0);
+    lo_model_destroy(m);
+}
+
+static void test_energy_dissipative(void)
+{
+    lo_model_params p;
+    lo_model_params_default(&p);
+    lo_model *m = NULL;
+    ASSERT_INT_EQ(lo_model_create(&p, &m, NULL), 0);
+    /* passive muscles: a = u = 0 keeps a = 0, so they are springs (SEE, PEE) and dampers (CE) */
+    double q[LO_NQ], qd[LO_NQ] = {0}, x0[LO_NX];
+    touchdown_posture(q);
+    qd[LO_Q_TRUNK_TX] = 15;
+    qd[LO_Q_TRUNK_TY] = -2;
+    ASSERT_INT_EQ(lo_model_equilibrium_state(m, q, qd, NULL, 0.0, x0), 0);
+    x0[LO_Q_TRUNK_TY] += 0.01 - lowest_contact(m, x0);
+    double h = 5e-4, T = 0.3, E0 = total_energy(m, x0);
+    int n = (int)(T / h + 0.5) + 1, nout;
+    double *traj = malloc((size_t)n * LO_NX * sizeof(double));
+    ASSERT_INT_EQ(run(m, x0, T, h, 0, traj, &nout), 0);
+    double Eprev = E0, rise = 0, Emin = E0;
+    for (int k = 1; k < nout; k++) {
+        double E = total_energy(m, traj + (size_t)k * LO_NX);
+        if (E - Eprev > rise) rise = E - Eprev;
+        if (E < Emin) Emin = E;
+        Eprev = E;
+    }
+    fprintf(stderr,
+            "dissipative landing, h = %g s: E0 = %.3f J, E(%.1f s) = %.3f J, largest rise in one "
+            "step %.3g J\n",
+            h, E0, T, Eprev, rise);
+    /* tolerance: 1e-6 of the energy scale per step, far below any physical energy flow (the
+     * smallest dissipation per step here is ~1e-2 J) and above the Newton tolerance's effect */
+    EXPECT_TRUE(rise < 1e-6 * fabs(E0) + 1e-6);
+    EXPECT_TRUE(Eprev < E0);
+    free(traj);
+    lo_model_destroy(m);
+}
+
+static void test_statics(void)
+{
+    lo_model_params p;
+    lo_model_params_default(&p);
+    p.slope = 0;
+    /* a passive skeleton would collapse, so the joints are held by the parameters: hip and knee
+     * ranges narrowed to +-5 mrad around upright with stiff, damped limits, the boot's neutral
+     * at 0 with no free play and stiff shells */
+    lo_joint_limit hold = {-0.005, 0.005, 1e5, 0.01, 50};
+    p.hip_limit = hold;
+    p.knee_limit = hold;
+    p.boot_moment.neutral = 0;
+    p.boot_moment.free_play = 0;
+    p.boot_moment.k_forward = 1e5;
+    p.boot_moment.k_rear = 1e5;
+    p.boot_moment.smooth = 0.01;
+    p.boot_moment.damping = 50;
+    lo_model *m = NULL;
+    lo_error err;
+    int rc = lo_model_create(&p, &m, &err);
+    if (rc) fprintf(stderr, "%s: %s\n", err.pointer, err.text);
+    ASSERT_INT_EQ(rc, 0);
+    muscles_off(m);
+    double x0[LO_NX] = {0};
+    for (int i = 0; i < LO_NMUS; i++)
+        x0[LO_X_LCE + i] = 1;
+    x0[LO_Q_TRUNK_TY] = 1.0;
+    x0[LO_Q_TRUNK_TY] += 0.002 - lowest_contact(m, x0); /* released 2 mm above the snow */
+    double h = 1e-3, T = 1.0;
+    int n = (int)(T / h + 0.5) + 1, nout;
+    double *traj = malloc((size_t)n * LO_NX * sizeof(double));
+    ASSERT_INT_EQ(run(m, x0, T, h, 0, traj, &nout), 0);
+    const double *xe = traj + (size_t)(nout - 1) * LO_NX;
+    double W = lo_model_params_total_mass(&p) * p.gravity, F = normal_force(m, xe);
+    const lo_mb *mb = lo_model_multibody(m);
+    double Mtot = 0;
+    for (int b = 0; b < LO_NBODY; b++)
+        Mtot += mb->g.body[b].mass;
+    fprintf(stderr,
+            "statics: total weight %.3f N (mass %.3f kg incl. equipment), snow normal force after "
+            "%.1f s %.3f N, deepest point %.4g mm below the surface, hip velocity %.2g m/s\n",
+            W, Mtot, T, F, -1e3 * lowest_contact(m, xe), xe[LO_X_QD + LO_Q_TRUNK_TY]);
+    EXPECT_NEAR(Mtot, lo_model_params_total_mass(&p), 1e-9);
+    EXPECT_NEAR(F, W, 1e-3 * W);
+    EXPECT_TRUE(fabs(xe[LO_X_QD + LO_Q_TRUNK_TY]) < 1e-3);
+    /* it settled: the normal force of the last 0.1 s stays within 0.1 % */
+    for (int k = nout - 100; k < nout; k++)
+        EXPECT_NEAR(normal_force(m, traj + (size_t)k * LO_NX), W, 1e-3 * W);
+    free(traj);
+    lo_model_destroy(m);
+}
+
+static void test_drop(void)
+{
+    lo_model_params p;
+    lo_model_params_default(&p);
+    lo_model *m = NULL;
+    ASSERT_INT_EQ(lo_model_create(&p, &m, NULL), 0);
+    double q[LO_NQ], qd[LO_NQ] = {0}, x0[LO_NX],
+                     a = getenv("LO_DROP_A") ? atof(getenv("LO_DROP_A")) : 0.5;
+    touchdown_posture(q);
+    qd[LO_Q_TRUNK_TX] = 20;    /* sliding downhill */
+    qd[LO_Q_TRUNK_TY] = -5.03; /* sqrt(2 g 1.29 m) */
+    ASSERT_INT_EQ(lo_model_equilibrium_state(m, q, qd, NULL, a, x0), 0);
+    x0[LO_Q_TRUNK_TY] += 0.005 - lowest_contact(m, x0);
+    double h = 2.5e-4, T = 0.15;
+    int n = (int)(T / h + 0.5) + 1, nout;
+    double *traj = malloc((size_t)n * LO_NX * sizeof(double));
+    ASSERT_INT_EQ(run(m, x0, T, h, a, traj, &nout), 0);
+    double BW = lo_model_params_body_weight(&p), t_contact = -1, Fpeak = 0, t_peak = 0;
+    double Flate = 0, t_late = 0;
+    for (int k = 0; k < nout; k++) {
+        const double *xk = traj + (size_t)k * LO_NX;
+        if (t_contact < 0 && lowest_contact(m, xk) < 0) t_contact = k * h;
+        double F = normal_force(m, xk);
+        if (F > Fpeak) {
+            Fpeak = F;
+            t_peak = k * h;
+        }
+        if (t_contact >= 0 && k * h > t_contact + 0.01 && F > Flate) {
+            Flate = F;
+            t_late = k * h;
+        }
+        if (k % 20 == 0)
+            fprintf(stderr,
+                    "  t %5.1f ms: normal force %6.2f BW, knee %6.1f deg, hip vy %5.2f m/s\n",
+                    1e3 * k * h, F / BW, xk[LO_Q_KNEE_R] / DEG, xk[LO_X_QD + LO_Q_TRUNK_TY]);
+    }
+    fprintf(stderr,
+            "drop: largest normal force later than 10 ms after contact: %.2f BW at %.1f ms\n",
+            Flate / BW, 1e3 * (t_late - t_contact));
+    const double *xe = traj + (size_t)(nout - 1) * LO_NX;
+    fprintf(stderr,
+            "drop: BW = %.1f N; first contact at %.1f ms; peak total snow normal force %.2f BW "
+            "at %.1f ms after contact; at %.0f ms: knee angles %.1f / %.1f deg, hip velocity "
+            "normal to the slope %.2f m/s\n",
+            BW, 1e3 * t_contact, Fpeak / BW, 1e3 * (t_peak - t_contact), 1e3 * T,
+            xe[LO_Q_KNEE_R] / DEG, xe[LO_Q_KNEE_L] / DEG, xe[LO_X_QD + LO_Q_TRUNK_TY]);
+    EXPECT_TRUE(t_contact >= 0 && t_contact < 0.01);
+    EXPECT_TRUE(Fpeak / BW > 2.0); /* several body weights */
+    EXPECT_RANGE(t_peak - t_contact, 0.0, 0.06);
+    free(traj);
+    lo_model_destroy(m);
+}
+
+int main(void)
+{
+    TEST_RUN(test_energy_swing);
+    TEST_RUN(test_energy_drop_conservative);
+    TEST_RUN(test_energy_dissipative);
+    TEST_RUN(test_statics);
+    TEST_RUN(test_drop);
+    return TEST_DONE();
+}
