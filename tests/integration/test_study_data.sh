@@ -1,0 +1,65 @@
+#!/usr/bin/env bash
+# test_study_data.sh: the bundled reference landing is what its generator makes, and it has the
+# properties data/README.md claims (from the paper's numbers): touchdown normal velocity of a
+# 1.29 m equivalent landing height, the paper's posture at 33 ms, peak knee flexion at 0.27 s,
+# skis clear of the snow before their touchdowns, the three formats agreeing sample by sample.
+set -euo pipefail
+src="${LANDOPT_SOURCE_DIR:-$(cd "$(dirname "$0")/../.." && pwd)}"
+tmp="${LANDOPT_TEST_TMP:-$(mktemp -d)}/data"
+rm -rf "$tmp" && mkdir -p "$tmp"
+fail() { echo "FAIL: $*" >&2; exit 1; }
+
+python3 "$src/data/make_reference_landing.py" --outdir "$tmp" --summary >"$tmp/summary.json"
+for f in reference_landing.csv reference_landing.mot reference_landing.json \
+    reference_landing_sigma.json reference_landing_noisy.csv; do
+    cmp -s "$tmp/$f" "$src/data/$f" || fail "data/$f differs from what make_reference_landing.py writes"
+done
+
+python3 - "$tmp" "$src/data" <<'PY'
+import csv, json, math, sys
+tmp, data = sys.argv[1], sys.argv[2]
+s = json.load(open(tmp + "/summary.json"))
+def near(name, a, b, tol):
+    if not abs(a - b) <= tol:
+        sys.exit("FAIL: %s = %.4f, expected %.4f +- %g" % (name, a, b, tol))
+near("touchdown normal velocity", s["normal_velocity_td_m_s"], math.sqrt(2 * 9.81 * 1.29), 1e-9)
+near("equivalent landing height", s["equivalent_landing_height_m"], 1.29, 1e-9)
+at = s["at_33ms"]
+near("trunk lean at 33 ms", s["trunk_lean_vertical_33ms_deg"], 54.9, 1e-6)
+near("right hip at 33 ms", at["hip_flexion_r"], 58.4, 1e-3)
+near("right knee at 33 ms", -at["knee_angle_r"], 40.1, 1e-6)
+near("right ankle at 33 ms", at["ankle_angle_r"], 10.3, 0.5)
+near("left hip at 33 ms", at["hip_flexion_l"], 61.5, 2.5)
+near("left knee at 33 ms", -at["knee_angle_l"], 47.3, 1e-6)
+near("left ankle at 33 ms", at["ankle_angle_l"], 13.1, 1.5)
+near("peak normal force", s["peak_normal_bw"], 6.92, 0.1)
+for side in "rl":
+    near("peak knee flexion time " + side, s["peak_knee_flexion_time_s"][side], 0.27, 1e-9)
+if not (s["min_clearance_before_td_r_m"] > 0.01 and s["min_clearance_before_td_l_m"] > 0.01):
+    sys.exit("FAIL: a ski touches the snow before its touchdown")
+# the three formats carry the same samples
+rows = [r for r in csv.reader(open(data + "/reference_landing.csv")) if r and not r[0].startswith("#")]
+head, units, body = rows[0], rows[1], rows[2:]
+if units[:3] != ["s", "m", "m"] or len(body) != 75:
+    sys.exit("FAIL: CSV units row or sample count wrong: %s, %d" % (units, len(body)))
+js = json.load(open(data + "/reference_landing.json"))
+mot = [l.rstrip("\n").split("\t") for l in open(data + "/reference_landing.mot")]
+mot = mot[mot.index(["endheader"]) + 2:]
+for i, r in enumerate(body):
+    for j, name in enumerate(head):
+        v = float(r[j])
+        w = js["time"][i] if j == 0 else js["signals"][name][i]
+        if v != w or v != float(mot[i][j]):
+            sys.exit("FAIL: %s sample %d differs between CSV, JSON and .mot" % (name, i))
+if float(body[0][0]) != -0.1 or float(body[-1][0]) != 0.27:
+    sys.exit("FAIL: window is not -0.1 .. 0.27 s")
+# the noisy variant differs from the clean one by about the stated sigma
+sig = json.load(open(data + "/reference_landing_sigma.json"))
+noisy = [r for r in csv.reader(open(data + "/reference_landing_noisy.csv")) if r and not r[0].startswith("#")][2:]
+for j, name in enumerate(head[1:], 1):
+    d = [float(a[j]) - float(b[j]) for a, b in zip(noisy, body)]
+    sd = math.sqrt(sum(x * x for x in d) / len(d))
+    if not 0.6 * sig[name] < sd < 1.4 * sig[name]:
+        sys.exit("FAIL: noise of %s is %.4f, stated %.4f" % (name, sd, sig[name]))
+print("PASS test_study_data")
+PY
