@@ -29,6 +29,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "model_json.h"
 #include "ocp.h"
 
 #define LO_PI 3.14159265358979323846
@@ -92,6 +93,65 @@ double lo_job_default_sigma(int i)
         if (lo_job_body_coords[k] == i)
             return (i == LO_Q_TRUNK_TX || i == LO_Q_TRUNK_TY) ? 0.02 : 5.0 * LO_PI / 180.0;
     return 0.0;
+}
+
+/* ------------------------------------------------ the base model (loaded once) and overrides */
+
+static lo_model_params g_base;
+static int g_have_base;
+static char g_model_file[512];
+
+int lo_runner_init(const char *model_file_or_null, lo_error *err)
+{
+    lo_model_params p;
+    int rc = lo_model_params_load_file(model_file_or_null, &p, err);
+    if (rc) return rc;
+    g_base = p;
+    g_have_base = 1;
+    snprintf(g_model_file, sizeof g_model_file, "%s",
+             model_file_or_null ? model_file_or_null : "(defaults)");
+    return 0;
+}
+
+const lo_model_params *lo_job_base_params(void)
+{
+    if (!g_have_base) {
+        lo_model_params_default(&g_base);
+        g_have_base = 1;
+        snprintf(g_model_file, sizeof g_model_file, "(defaults)");
+    }
+    return &g_base;
+}
+
+int lo_job_model_params(const json_t *overrides, const char *pointer, lo_model_params *p,
+                        lo_error *err)
+{
+    *p = *lo_job_base_params();
+    if (!overrides) return 0;
+    lo_error e;
+    lo_error_clear(&e);
+    int rc = lo_model_params_from_json(overrides, p, &e);
+    if (rc) {
+        char ptr[LO_ERROR_POINTER_MAX + 32];
+        snprintf(ptr, sizeof ptr, "%s%s", pointer, e.pointer);
+        return lo_error_set(err, rc, ptr, "%s", e.text);
+    }
+    return 0;
+}
+
+int lo_runner_check_model(const json_t *overrides, const char *pointer, lo_error *err)
+{
+    lo_model_params *p = malloc(sizeof *p);
+    if (!p) return lo_error_set(err, LO_ENOMEM, "", "out of memory");
+    int rc = lo_job_model_params(overrides, pointer, p, err);
+    free(p);
+    return rc;
+}
+
+const char *lo_job_model_file(void)
+{
+    lo_job_base_params();
+    return g_model_file;
 }
 
 static int process_ok(const char *p)

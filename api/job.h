@@ -19,10 +19,11 @@
 #include "runner.h"
 #include "tracking.h"
 
-#define LO_JOB_ID_MAX    65  /* bytes of a referenced job id incl. NUL */
-#define LO_JOB_MAX_SWEEP 256 /* absolute cap on sweep weights (the limit in lo_job_limits rules)   \
-                              */
-#define LO_JOB_NBODY 9       /* the body coordinates: trunk x, y, tilt, hip/knee/ankle r, l */
+#define LO_JOB_ID_MAX 65 /* bytes of a referenced job id incl. NUL */
+#define LO_JOB_MAX_SWEEP                                                                           \
+    256                /* absolute cap on sweep weights (the limit in lo_job_limits rules)         \
+                        */
+#define LO_JOB_NBODY 9 /* the body coordinates: trunk x, y, tilt, hip/knee/ankle r, l */
 
 /* Where a warm start or an initial posture comes from. */
 enum lo_job_source {
@@ -88,8 +89,15 @@ const lo_setting_info *lo_job_setting_table(int *count);
 /* The default sigma of coordinate i in its unit (rad or m), 0 if not tracked by default. */
 double lo_job_default_sigma(int i);
 
-/* Checks model-file overrides against the base model loaded by lo_runner_init (runner.c): they
- * must apply and give valid parameters. pointer: where they sit in the job. */
+/* The base model (job.c): lo_runner_init loads it; without that call the defaults. Borrowed. */
+const lo_model_params *lo_job_base_params(void);
+/* The model file it came from, or "(defaults)". Static string. */
+const char *lo_job_model_file(void);
+/* *p = base + overrides (NULL: none), validated; err->pointer under pointer ("/inputs/model"). */
+int lo_job_model_params(const json_t *overrides, const char *pointer, lo_model_params *p,
+                        lo_error *err);
+/* Checks model-file overrides against the base model: they must apply and give valid
+ * parameters. pointer: where they sit in the job. */
 int lo_runner_check_model(const json_t *overrides, const char *pointer, lo_error *err);
 
 /* The nine body coordinates, in the paper's order. */

@@ -54,55 +54,10 @@
 #define LO_LCE_MAX         2.5
 #define LO_VERIFY_SUBSTEPS 4 /* forward-simulation steps per collocation interval */
 
-static lo_model_params g_base;
-static int g_have_base;
-static char g_model_file[512];
-
-int lo_runner_init(const char *model_file_or_null, lo_error *err)
-{
-    lo_model_params p;
-    int rc = lo_model_params_load_file(model_file_or_null, &p, err);
-    if (rc) return rc;
-    g_base = p;
-    g_have_base = 1;
-    snprintf(g_model_file, sizeof g_model_file, "%s",
-             model_file_or_null ? model_file_or_null : "(defaults)");
-    return 0;
-}
-
-static const lo_model_params *base_params(void)
-{
-    if (!g_have_base) {
-        lo_model_params_default(&g_base);
-        g_have_base = 1;
-        snprintf(g_model_file, sizeof g_model_file, "(defaults)");
-    }
-    return &g_base;
-}
-
 static int apply_overrides(const json_t *overrides, const char *pointer, lo_model_params *p,
                            lo_error *err)
 {
-    *p = *base_params();
-    if (!overrides) return 0;
-    lo_error e;
-    lo_error_clear(&e);
-    int rc = lo_model_params_from_json(overrides, p, &e);
-    if (rc) {
-        char ptr[LO_ERROR_POINTER_MAX + 32];
-        snprintf(ptr, sizeof ptr, "%s%s", pointer, e.pointer);
-        return lo_error_set(err, rc, ptr, "%s", e.text);
-    }
-    return 0;
-}
-
-int lo_runner_check_model(const json_t *overrides, const char *pointer, lo_error *err)
-{
-    lo_model_params *p = malloc(sizeof *p);
-    if (!p) return lo_error_set(err, LO_ENOMEM, "", "out of memory");
-    int rc = apply_overrides(overrides, pointer, p, err);
-    free(p);
-    return rc;
+    return lo_job_model_params(overrides, pointer, p, err);
 }
 
 static double now_s(void)
@@ -643,7 +598,7 @@ static json_t *stage_document(skier_run *s, const lo_ocp_result *r, const char *
         if (strchr(kp[k].tag, 'E')) json_array_append_new(est, json_string(kp[k].name));
     json_t *prov = json_pack("{s:s,s:s,s:s,s:s,s:s,s:s,s:{s:f,s:f,s:i,s:s,s:f},s:O,s:o}", "landopt",
                              lo_version(), "ipopt", lo_ipopt_version(), "model_hash", mh,
-                             "model_file", g_model_file, "data_hash", dh, "data_origin",
+                             "model_file", lo_job_model_file(), "data_hash", dh, "data_origin",
                              job->tracking->origin, "grid", "t0", job->s.t0, "t1", job->s.t1,
                              "nodes", n, "scheme", job->s.scheme ? "midpoint" : "backward_euler",
                              "touchdown_refine", job->s.touchdown_refine, "options",
