@@ -348,6 +348,13 @@ static int map_status(int s, const solve_ctx *c)
 
 static void diag_outcome(lo_ocp_result *r, const solve_ctx *c, const lo_solver_options *o)
 {
+    if (c->fatal_rc) {
+        diag_add(r,
+                 "A model or cost evaluation failed with %s (%s) at iteration %d: this is an "
+                 "internal error or an invalid model, not a convergence problem.",
+                 lo_error_name(c->fatal_rc), lo_error_message(c->fatal_rc), r->iterations);
+        return;
+    }
     switch (r->ipopt_status) {
     case Solve_Succeeded:
     case Solved_To_Acceptable_Level:
@@ -418,11 +425,6 @@ static void diag_outcome(lo_ocp_result *r, const solve_ctx *c, const lo_solver_o
                  r->message);
         break;
     }
-    if (c->fatal_rc)
-        diag_add(r,
-                 "A model or cost evaluation failed with %s (%s): this is an internal error "
-                 "or an invalid model, not a convergence problem.",
-                 lo_error_name(c->fatal_rc), lo_error_message(c->fatal_rc));
 }
 
 #define WORST_ROWS 3
