@@ -93,7 +93,7 @@ static int read_leaf(const json_t *val, const lo_param_info *info, lo_model_para
 {
     char ptr[LO_ERROR_POINTER_MAX];
     double *dst = lo_model_params_value(p, info);
-    double tmp[8];
+    double tmp[LO_PARAM_ARRAY_MAX];
     if (info->n == 1) {
         if (!json_is_number(val)) {
             pointer_of(info->name, NULL, -1, ptr, sizeof ptr);
@@ -123,9 +123,10 @@ static int read_leaf(const json_t *val, const lo_param_info *info, lo_model_para
     for (int j = 0; j < info->n; j++) {
         if (tmp[j] >= info->min && tmp[j] <= info->max) continue;
         pointer_of(info->name, NULL, info->n > 1 ? j : -1, ptr, sizeof ptr);
+        char idx[16] = "";
+        if (info->n > 1) snprintf(idx, sizeof idx, "[%d]", j);
         return lo_error_set(err, LO_EINVAL, ptr, "%s%s is %g; it must be from %g to %g %s (%s)",
-                            info->name, info->n > 1 ? "[i]" : "", tmp[j], info->min, info->max,
-                            info->unit, info->doc);
+                            info->name, idx, tmp[j], info->min, info->max, info->unit, info->doc);
     }
     memcpy(dst, tmp, sizeof(double) * (size_t)info->n);
     return 0;

@@ -328,6 +328,7 @@ static const param_def defs[] = {
      "landing-slope inclination; gravity is g (sin slope, -cos slope) in the slope frame"},
 };
 #define NDEFS ((int)(sizeof defs / sizeof defs[0]))
+_Static_assert(LO_PARAM_NSKISEG <= LO_PARAM_ARRAY_MAX, "array entries fit LO_PARAM_ARRAY_MAX");
 
 int lo_model_params_count(void)
 {

@@ -173,7 +173,8 @@ double lo_model_params_total_mass(const lo_model_params *p);
 
 enum lo_param_type { LO_PARAM_DOUBLE = 0, LO_PARAM_ARRAY = 1 };
 
-#define LO_PARAM_NAME_MAX 64
+#define LO_PARAM_NAME_MAX  64
+#define LO_PARAM_ARRAY_MAX 16 /* longest array entry of the table */
 
 /* One scalar or fixed-length array of lo_model_params, as seen by JSON and `describe`. */
 typedef struct lo_param_info {
