@@ -1,0 +1,234 @@
+/*
+ * test_result_writers.c: the result document's writers (CSV columns = series with a units line,
+ * the OpenSim .sto header and its degree conversion, multi-stage prefixes), the summary on a
+ * synthetic result with known peaks, RMSD and posture, and the trajectory read-back used by warm
+ * starts.
+ */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "lo_test.h"
+#include "model.h"
+#include "result.h"
+
+#define N  11
+#define PI 3.14159265358979323846
+
+static json_t *arr(double (*f)(double), double scale)
+{
+    json_t *a = json_array();
+    for (int k = 0; k < N; k++)
+        json_array_append_new(a, json_real(scale * f(-0.1 + 0.03 * k)));
+    return a;
+}
+static double bump(double t)
+{
+    return exp(-pow((t - 0.02) / 0.03, 2));
+} /* peak at node 4 */
+static double bump2(double t)
+{
+    return exp(-pow((t - 0.05) / 0.03, 2));
+} /* peak at node 5 */
+static double lin(double t)
+{
+    return 0.2 + t;
+}
+static double lin2(double t)
+{
+    return 0.2 + t + 0.01;
+} /* data offset 0.01 rad */
+static double cst(double t)
+{
+    (void)t;
+    return 40.0;
+}
+
+/* A synthetic single-solve result: time, every state and control (for the trajectory), and the
+ * series the summary reads. */
+static json_t *synthetic(void)
+{
+    json_t *series = json_object(), *units = json_object();
+    for (int v = 0; v < LO_NX; v++) {
+        json_object_set_new(series, lo_state_name(v), arr(lin, v + 1.0));
+        json_object_set_new(units, lo_state_name(v),
+                            json_string(v < LO_NQ ? lo_coord_unit(v) : "-"));
+    }
+    for (int j = 0; j < LO_NU; j++) {
+        char nm[64];
+        snprintf(nm, sizeof nm, "u/%s", lo_muscle_name(j));
+        json_object_set_new(series, nm, arr(lin, 0.1));
+        json_object_set_new(units, nm, json_string("-"));
+    }
+    json_object_set_new(series, "knee_r/F_acl_bw", arr(bump, 1.13));
+    json_object_set_new(series, "knee_l/F_acl_bw", arr(bump2, 0.32));
+    json_object_set_new(series, "snow/total_normal_bw", arr(bump, 6.92));
+    json_object_set_new(series, "angle/trunk_lean_deg", arr(cst, 54.9 / 40.0));
+    json_object_set_new(series, "angle/knee_flexion_r_deg", arr(cst, 1.0));
+    json_object_set_new(series, "moment/knee_r_nm_per_kg", arr(cst, 1.62 / 40.0));
+    json_object_set_new(series, "data/hip_flexion_r", arr(lin2, 1.0));
+    json_object_set_new(units, "angle/trunk_lean_deg", json_string("deg"));
+    json_t *q = json_object_get(series, "q/hip_flexion_r");
+    json_object_set_new(series, "q/hip_flexion_r", arr(lin, 1.0));
+    (void)q;
+    json_t *t = json_array();
+    for (int k = 0; k < N; k++)
+        json_array_append_new(t, json_real(-0.1 + 0.03 * k));
+    return json_pack("{s:s,s:s,s:s,s:o,s:o,s:o,s:{s:i,s:f}}", "format", "landopt-result/1",
+                     "process", "track", "status", "optimal", "time", t, "series", series, "units",
+                     units, "solver", "iterations", 42, "wall_s", 1.5);
+}
+
+static void summary_finds_peaks_rmsd_and_posture(void)
+{
+    json_t *r = synthetic();
+    ASSERT_INT_EQ(lo_result_summarize(r, NULL), 0);
+    json_t *s = json_object_get(r, "summary");
+    ASSERT_TRUE(s != NULL);
+    EXPECT_STR_EQ(json_string_value(json_object_get(s, "status")), "optimal");
+    json_t *pk = json_object_get(s, "peak_acl_bw"), *pt = json_object_get(s, "peak_acl_time_s");
+    EXPECT_NEAR(json_number_value(json_object_get(pk, "r")), 1.13 * bump(0.02), 1e-12);
+    EXPECT_NEAR(json_number_value(json_object_get(pt, "r")), 0.02, 1e-12);
+    EXPECT_NEAR(json_number_value(json_object_get(pt, "l")), 0.05, 1e-12);
+    EXPECT_NEAR(json_number_value(json_object_get(s, "peak_grf_bw")), 6.92 * bump(0.02), 1e-12);
+    /* touchdown: the first crossing of 0.1 BW, interpolated between the nodes around it */
+    double td = json_number_value(json_object_get(s, "touchdown_detected_s"));
+    EXPECT_RANGE(td, -0.1, 0.02);
+    EXPECT_TRUE(6.92 * bump(td - 1e-3) < 0.1 + 0.05 && 6.92 * bump(td + 0.03) > 0.1);
+    /* rmsd: q - data = -0.01 rad everywhere */
+    EXPECT_NEAR(json_number_value(json_object_get(json_object_get(s, "rmsd_deg"), "hip_flexion_r")),
+                0.01 * 180.0 / PI, 1e-9);
+    json_t *at = json_object_get(s, "at_peak_acl_r");
+    EXPECT_NEAR(json_number_value(json_object_get(at, "time_s")), 0.02, 1e-12);
+    EXPECT_NEAR(json_number_value(json_object_get(at, "trunk_lean_deg")), 54.9, 1e-9);
+    EXPECT_NEAR(json_number_value(json_object_get(json_object_get(at, "knee_flexion_deg"), "r")),
+                40.0, 1e-12);
+    EXPECT_NEAR(
+        json_number_value(json_object_get(json_object_get(at, "moments_nm_per_kg"), "knee_r")),
+        1.62, 1e-12);
+    EXPECT_INT_EQ(json_integer_value(json_object_get(s, "iterations")), 42);
+    EXPECT_NEAR(json_number_value(json_object_get(s, "solve_seconds")), 1.5, 0);
+    json_decref(r);
+}
+
+static int count_char(const char *s, char c)
+{
+    int n = 0;
+    for (; *s && *s != '\n'; s++)
+        n += *s == c;
+    return n;
+}
+
+static void csv_has_a_column_per_series_and_a_units_line(void)
+{
+    json_t *r = synthetic();
+    char *text;
+    size_t len;
+    ASSERT_INT_EQ(lo_result_emit(r, LO_FMT_CSV, &text, &len, NULL), 0);
+    int nseries = (int)json_object_size(json_object_get(r, "series"));
+    EXPECT_INT_EQ(count_char(text, ','), nseries); /* time + nseries columns */
+    EXPECT_TRUE(!strncmp(text, "time,q/trunk_tx,q/trunk_ty,", 27));
+    const char *l2 = strchr(text, '\n') + 1;
+    EXPECT_TRUE(!strncmp(l2, "s,m,m,rad,", 10));
+    int lines = 0;
+    for (size_t k = 0; k < len; k++)
+        lines += text[k] == '\n';
+    EXPECT_INT_EQ(lines, N + 2);
+    /* a value: row 3 (node 1) column q/trunk_ty = 2 * (0.2 - 0.07) */
+    const char *row = strchr(l2, '\n') + 1;
+    row = strchr(row, '\n') + 1;
+    double t, a, b;
+    EXPECT_INT_EQ(sscanf(row, "%lf,%lf,%lf", &t, &a, &b), 3);
+    EXPECT_NEAR(t, -0.07, 1e-12);
+    EXPECT_NEAR(b, 2 * 0.13, 1e-9);
+    free(text);
+    json_decref(r);
+}
+
+static void sto_header_is_what_opensim_reads(void)
+{
+    json_t *r = synthetic();
+    char *text;
+    size_t len;
+    ASSERT_INT_EQ(lo_result_emit(r, LO_FMT_STO, &text, &len, NULL), 0);
+    int nseries = (int)json_object_size(json_object_get(r, "series"));
+    char head[256];
+    snprintf(head, sizeof head,
+             "landopt_track\nversion=1\nnRows=%d\nnColumns=%d\ninDegrees=no\nendheader\ntime\t", N,
+             nseries + 1);
+    EXPECT_TRUE(!strncmp(text, head, strlen(head)));
+    const char *labels = strstr(text, "endheader\n") + 10;
+    EXPECT_INT_EQ(count_char(labels, '\t'), nseries);
+    /* the _deg series is written in radians: trunk lean 54.9 deg */
+    int col = 0;
+    const char *p = labels;
+    for (int j = 0; p && *p != '\n'; j++) {
+        if (!strncmp(p, "angle/trunk_lean_deg", 20)) col = j;
+        p = strpbrk(p, "\t\n");
+        if (p && *p == '\t') p++;
+    }
+    ASSERT_TRUE(col > 0);
+    const char *row = strchr(labels, '\n') + 1;
+    for (int j = 0; j < col; j++)
+        row = strchr(row, '\t') + 1;
+    EXPECT_NEAR(strtod(row, NULL), 54.9 * PI / 180.0, 1e-8);
+    free(text);
+    json_decref(r);
+}
+
+static void stages_get_prefixed_columns_and_bad_documents_are_refused(void)
+{
+    json_t *a = synthetic(), *b = synthetic();
+    json_object_set_new(a, "name", json_string("baseline"));
+    json_object_set_new(b, "name", json_string("minimize_acl"));
+    json_t *doc = json_pack("{s:s,s:[o,o]}", "process", "study", "stages", a, b);
+    char *text;
+    size_t len;
+    ASSERT_INT_EQ(lo_result_emit(doc, LO_FMT_CSV, &text, &len, NULL), 0);
+    int nseries = (int)json_object_size(json_object_get(a, "series"));
+    EXPECT_INT_EQ(count_char(text, ','), 2 * nseries);
+    EXPECT_TRUE(strstr(text, ",baseline:q/trunk_tx,") && strstr(text, ",minimize_acl:q/trunk_tx,"));
+    free(text);
+    json_decref(doc);
+    lo_error err;
+    json_t *bad = synthetic();
+    json_array_remove(json_object_get(json_object_get(bad, "series"), "q/knee_angle_r"), 0);
+    EXPECT_INT_EQ(lo_result_emit(bad, LO_FMT_STO, &text, &len, &err), LO_EINVAL);
+    EXPECT_STR_EQ(err.pointer, "/series/q/knee_angle_r");
+    json_object_del(bad, "time");
+    EXPECT_INT_EQ(lo_result_emit(bad, LO_FMT_CSV, &text, &len, &err), LO_EINVAL);
+    json_decref(bad);
+    EXPECT_INT_EQ(lo_result_format_parse("sto"), LO_FMT_STO);
+    EXPECT_INT_EQ(lo_result_format_parse("xlsx"), -1);
+}
+
+static void trajectory_reads_back_and_interpolates(void)
+{
+    json_t *r = synthetic();
+    lo_result_traj tr;
+    lo_error err;
+    ASSERT_INT_EQ(lo_result_read_trajectory(r, "/w", &tr, &err), 0);
+    EXPECT_INT_EQ(tr.n, N);
+    double x[LO_NX], u[LO_NU];
+    lo_result_traj_eval(&tr, -0.085, x, u); /* halfway between nodes 0 and 1 */
+    EXPECT_NEAR(x[LO_X_A + 3], (LO_X_A + 4.0) * (0.2 - 0.085), 1e-12);
+    EXPECT_NEAR(u[5], 0.1 * (0.2 - 0.085), 1e-12);
+    lo_result_traj_eval(&tr, 5.0, x, u); /* held at the end */
+    EXPECT_NEAR(x[0], 0.2 + 0.2, 1e-12);
+    lo_result_traj_cleanup(&tr);
+    json_object_del(json_object_get(r, "series"), "lce/vasti_l");
+    EXPECT_INT_EQ(lo_result_read_trajectory(r, "/w", &tr, &err), LO_EINVAL);
+    EXPECT_STR_EQ(err.pointer, "/w/series/lce/vasti_l");
+    json_decref(r);
+}
+
+int main(void)
+{
+    TEST_RUN(summary_finds_peaks_rmsd_and_posture);
+    TEST_RUN(csv_has_a_column_per_series_and_a_units_line);
+    TEST_RUN(sto_header_is_what_opensim_reads);
+    TEST_RUN(stages_get_prefixed_columns_and_bad_documents_are_refused);
+    TEST_RUN(trajectory_reads_back_and_interpolates);
+    return TEST_DONE();
+}
