@@ -34,15 +34,17 @@ static void random_state(lo_model *m, int sc, double *x, double *xdot, double *u
     const lo_model_params *p = lo_model_params_of(m);
     double q[LO_NQ] = {0}, qd[LO_NQ];
     double hip = urand(0.3, 1.2), knee = urand(-1.2, -0.3), ankle = urand(0.05, 0.45);
-    /* skis roughly parallel to the slope: the foot's absolute angle near zero */
-    q[LO_Q_TRUNK_TILT] = -(hip + knee + ankle) + urand(-0.05, 0.05);
+    double flat = sc == 1 ? 0.001 : 0.05; /* foot angle spread; scenario 1: skis flat */
+    q[LO_Q_TRUNK_TILT] = -(hip + knee + ankle);
     for (int s = 0; s < 2; s++) {
         int h = s ? LO_Q_HIP_L : LO_Q_HIP_R;
         q[h] = hip + urand(-0.1, 0.1);
         q[h + 1] = knee + urand(-0.1, 0.1);
-        q[h + 2] = ankle + urand(-0.05, 0.05); /* around the boot's neutral 15 deg */
+        /* ankle around the boot's neutral 15 deg, skis roughly parallel to the slope */
+        q[h + 2] = -(q[LO_Q_TRUNK_TILT] + q[h] + q[h + 1]) + urand(-flat, flat);
         for (int j = 0; j < LO_NSKIJOINT; j++)
-            q[(s ? LO_Q_SKI_L_J1 : LO_Q_SKI_R_J1) + j] = urand(-0.03, 0.03) * (sc == 3 ? 3 : 1);
+            q[(s ? LO_Q_SKI_L_J1 : LO_Q_SKI_R_J1) + j] =
+                sc == 1 ? urand(-1e-4, 1e-4) : urand(-0.03, 0.03) * (sc == 3 ? 3 : 1);
     }
     for (int i = 0; i < LO_NQ; i++)
         qd[i] = urand(-2, 2);
@@ -57,7 +59,7 @@ static void random_state(lo_model *m, int sc, double *x, double *xdot, double *u
     for (int c = 0; c < LO_NCONTACT; c++)
         if (out.contact_point[c][1] < ymin[c / LO_NSKISEG])
             ymin[c / LO_NSKISEG] = out.contact_point[c][1];
-    double target = sc == 0 ? urand(0.01, 0.1) : urand(-0.006, -0.001);
+    double target = sc == 0 ? urand(0.01, 0.1) : urand(-0.004, -0.001);
     double lowest = sc == 2 ? ymin[0] : (ymin[0] < ymin[1] ? ymin[0] : ymin[1]);
     q[LO_Q_TRUNK_TY] += target - lowest;
     if (sc == 2) { /* lift the left leg: flex its hip and knee more */
@@ -133,12 +135,25 @@ static void test_jacobians(void)
     static int inpat[LO_NX * LO_NX];
     double worst = 0;
     char wname[160] = "";
-    int outside = 0;
+    int outside = 0, n_pen = 0, n_stretched = 0, n_boot[4] = {0};
     srand(1234);
     for (int trial = 0; trial < 16; trial++) {
         double x[LO_NX], xdot[LO_NX], u[LO_NU], f[LO_NX];
         random_state(m, trial % 4, x, xdot, u);
         ASSERT_INT_EQ(lo_model_eval(m, x, xdot, u, f, jx, jd, ju), 0);
+        {
+            lo_model_outputs o;
+            lo_model_outputs_eval(m, x, xdot, &o);
+            for (int c = 0; c < LO_NCONTACT; c++)
+                n_pen += o.contact_point[c][1] < 0;
+            for (int i = 0; i < LO_NMUS; i++)
+                n_stretched += o.muscle_length[i] - o.fibre_length[i] > p.muscles[i].seeslack;
+            for (int s = 0; s < 2; s++) {
+                int k = s ? LO_Q_ANKLE_L : LO_Q_ANKLE_R;
+                int fwd = x[k] > p.boot_moment.neutral;
+                n_boot[fwd * 2 + (x[LO_X_QD + k] * (fwd ? 1 : -1) > 0)]++;
+            }
+        }
         for (int w = 0; w < 3; w++) {
             const lo_sparse_pattern *pat = w == 0 ? px : w == 1 ? pd : pu;
             double *val = w == 0 ? jx : w == 1 ? jd : ju;
@@ -148,16 +163,26 @@ static void test_jacobians(void)
             memset(inpat, 0, sizeof(inpat));
             for (int k = 0; k < pat->nnz; k++)
                 inpat[pat->row[k] * nc + pat->col[k]] = 1;
+            /* central differences with one Richardson step, (4 D(h/2) - D(h))/3, accurate to
+             * O(h^4): the snow (stiffness 1e6 N/m over a 0.2 mm smoothing) would otherwise need
+             * steps so small that rounding dominates */
             for (int c = 0; c < nc; c++) {
-                double fp[LO_NX], fm[LO_NX], save = var[c];
-                double h = 1e-6 * (1 + fabs(save));
-                var[c] = save + h;
-                lo_model_eval(m, x, xdot, u, fp, NULL, NULL, NULL);
-                var[c] = save - h;
-                lo_model_eval(m, x, xdot, u, fm, NULL, NULL, NULL);
-                var[c] = save;
-                for (int r = 0; r < LO_NX; r++)
-                    M[r * nc + c] = (fp[r] - fm[r]) / (2 * h);
+                double fp[LO_NX], fm[LO_NX], save = var[c], h = 2e-6 * (1 + fabs(save));
+                double d1[LO_NX];
+                for (int pass = 0; pass < 2; pass++, h *= 0.5) {
+                    var[c] = save + h;
+                    lo_model_eval(m, x, xdot, u, fp, NULL, NULL, NULL);
+                    var[c] = save - h;
+                    lo_model_eval(m, x, xdot, u, fm, NULL, NULL, NULL);
+                    var[c] = save;
+                    for (int r = 0; r < LO_NX; r++) {
+                        double d = (fp[r] - fm[r]) / (2 * h);
+                        if (pass == 0)
+                            d1[r] = d;
+                        else
+                            M[r * nc + c] = (4 * d - d1[r]) / 3;
+                    }
+                }
             }
             for (int r = 0; r < LO_NX; r++) {
                 /* rounding noise of the differences scales with the row's size */
@@ -190,8 +215,17 @@ static void test_jacobians(void)
             }
         }
     }
+    fprintf(stderr,
+            "states: %d of %d contact points penetrating, %d of %d muscles with stretched SEE, "
+            "ankles behind/ahead of the boot's neutral unloading/loading: %d %d / %d %d\n",
+            n_pen, 16 * LO_NCONTACT, n_stretched, 16 * LO_NMUS, n_boot[0], n_boot[1], n_boot[2],
+            n_boot[3]);
     fprintf(stderr, "worst relative error %.3g: %s\n", worst, wname);
     EXPECT_TRUE(worst < 1e-5);
+    EXPECT_TRUE(n_pen > 20 && n_pen < 16 * LO_NCONTACT - 20);
+    EXPECT_TRUE(n_stretched > 30 && n_stretched < 16 * LO_NMUS - 30);
+    for (int i = 0; i < 4; i++)
+        EXPECT_TRUE(n_boot[i] > 0);
     EXPECT_INT_EQ(outside, 0);
     EXPECT_INT_EQ(lo_model_pattern_misses(m), 0);
     free(jx);
