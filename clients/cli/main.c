@@ -10,6 +10,8 @@
 
 static const lo_cli_command commands[] = {
     {"model", "inspect the skier model: `model describe`, `model eval STATE.json`", lo_cmd_model},
+    {"solve", "solve a job here, no daemon: `solve JOB.json [-o OUT] [--format json|csv|sto]`",
+     lo_cmd_solve},
     {"submit", "send a job to the daemon: `submit JOB.json`, `submit --reference`", lo_cmd_submit},
     {"status", "show a job's state and progress: `status JOB`", lo_cmd_status},
     {"wait", "follow a job until it finishes (progress bar): `wait JOB`", lo_cmd_wait},

@@ -1,0 +1,185 @@
+/*
+ * cmd_solve.c: `landopt solve JOB.json [-o RESULT] [--format json|csv|sto] [--model FILE]`, one
+ * job solved in this process without a daemon (batch systems, Slurm arrays, reproducing a result
+ * by hand).
+ *
+ * Prints one progress line per IPOPT iteration on stderr, writes the result document (stdout by
+ * default) and exits 0 only for a converged solve (every stage optimal or acceptable), 1 when the
+ * job ran but did not converge or failed, 3 for an invalid job (the JSON pointer and the sentence
+ * are printed), 4 when cancelled (SIGINT sets the cancel flag; the solve stops at its next
+ * iteration and the partial result is still written), 7 for internal errors. A job that refers
+ * to another job ({"job": "ID"}) is resolved from the file ID.json next to the job file (or in
+ * the current directory), since there is no store.
+ */
+#include <errno.h>
+#include <signal.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "cli.h"
+#include "lo_error.h"
+#include "result.h"
+#include "runner.h"
+
+static volatile sig_atomic_t g_cancel;
+
+static void on_sigint(int sig)
+{
+    (void)sig;
+    g_cancel = 1;
+}
+
+typedef struct solve_ctx {
+    char dir[1024]; /* the job file's directory */
+    int quiet;
+} solve_ctx;
+
+static void progress(void *vctx, const lo_progress *p)
+{
+    solve_ctx *c = vctx;
+    if (c->quiet) return;
+    if (p->iteration == 0 && p->objective != p->objective)
+        fprintf(stderr, "landopt: stage %d/%d %s\n", p->stage_index + 1, p->stage_count, p->stage);
+    else
+        fprintf(stderr, "%-14s iter %4d  obj %.6e  inf_pr %.2e  inf_du %.2e  %7.1f s  %3.0f%%\n",
+                p->stage, p->iteration, p->objective, p->inf_pr, p->inf_du, p->elapsed_s,
+                100.0 * p->fraction);
+}
+
+static int cancelled(void *vctx)
+{
+    (void)vctx;
+    return g_cancel != 0;
+}
+
+static json_t *resolve(void *vctx, const char *job_id)
+{
+    solve_ctx *c = vctx;
+    char path[2200];
+    snprintf(path, sizeof path, "%s/%s.json", c->dir, job_id);
+    json_t *doc = json_load_file(path, 0, NULL);
+    if (!doc) {
+        snprintf(path, sizeof path, "%s.json", job_id);
+        doc = json_load_file(path, 0, NULL);
+    }
+    if (doc) fprintf(stderr, "landopt: job '%s' resolved from %s\n", job_id, path);
+    return doc;
+}
+
+static void usage(FILE *out)
+{
+    fprintf(out, "usage: landopt solve JOB.json [-o RESULT] [--format json|csv|sto] [--model FILE] "
+                 "[--quiet]\n\n"
+                 "Solves one job in this process (api/FORMATS.md; examples in api/examples/).\n"
+                 "  -o RESULT       write the result there (default: stdout)\n"
+                 "  --format F      json (default), csv or sto (OpenSim Storage)\n"
+                 "  --model FILE    base model file (default: the compiled-in skier)\n"
+                 "  --quiet         no progress lines\n"
+                 "Exit: 0 converged, 1 not converged/failed, 2 usage, 3 invalid job, 4 cancelled,\n"
+                 "      7 internal error. {\"job\": ID} references are read from ID.json.\n");
+}
+
+int lo_cmd_solve(int argc, char **argv)
+{
+    const char *jobfile = NULL, *outfile = "-", *fmtname = "json", *model = NULL;
+    solve_ctx ctx = {".", 0};
+    for (int i = 1; i < argc; i++) {
+        const char *a = argv[i];
+        if (!strcmp(a, "-h") || !strcmp(a, "--help")) {
+            usage(stdout);
+            return LO_EXIT_OK;
+        } else if (!strcmp(a, "-o") && i + 1 < argc) {
+            outfile = argv[++i];
+        } else if (!strcmp(a, "--format") && i + 1 < argc) {
+            fmtname = argv[++i];
+        } else if (!strcmp(a, "--model") && i + 1 < argc) {
+            model = argv[++i];
+        } else if (!strcmp(a, "--quiet") || !strcmp(a, "-q")) {
+            ctx.quiet = 1;
+        } else if (a[0] == '-' && a[1]) {
+            fprintf(stderr, "landopt solve: unknown option '%s'\n", a);
+            usage(stderr);
+            return LO_EXIT_USAGE;
+        } else if (!jobfile) {
+            jobfile = a;
+        } else {
+            usage(stderr);
+            return LO_EXIT_USAGE;
+        }
+    }
+    int fmt = lo_result_format_parse(fmtname);
+    if (!jobfile || fmt < 0) {
+        if (fmt < 0) fprintf(stderr, "landopt solve: --format is json, csv or sto\n");
+        usage(stderr);
+        return LO_EXIT_USAGE;
+    }
+    const char *slash = strrchr(jobfile, '/');
+    if (slash) snprintf(ctx.dir, sizeof ctx.dir, "%.*s", (int)(slash - jobfile), jobfile);
+
+    lo_error err;
+    lo_error_clear(&err);
+    if (lo_runner_init(model, &err)) {
+        fprintf(stderr, "landopt solve: model file %s: %s%s%s\n", model, err.pointer,
+                err.pointer[0] ? ": " : "", err.text);
+        return err.code == LO_EIO ? LO_EXIT_INVALID : LO_EXIT_INVALID;
+    }
+    json_error_t je;
+    json_t *doc = json_load_file(jobfile, JSON_REJECT_DUPLICATES, &je);
+    if (!doc) {
+        if (je.line < 0)
+            fprintf(stderr, "landopt solve: cannot read %s: %s\n", jobfile, je.text);
+        else
+            fprintf(stderr, "landopt solve: %s:%d:%d: not JSON: %s\n", jobfile, je.line, je.column,
+                    je.text);
+        return LO_EXIT_INVALID;
+    }
+    lo_job_limits lim;
+    lo_job_limits_default(&lim);
+    lo_job *job = NULL;
+    int rc = lo_job_parse(NULL, doc, &lim, &job, &err);
+    json_decref(doc);
+    if (rc) {
+        fprintf(stderr, "landopt solve: invalid job at %s: %s\n",
+                err.pointer[0] ? err.pointer : "/", err.text);
+        return rc == LO_ENOMEM ? LO_EXIT_INTERNAL : LO_EXIT_INVALID;
+    }
+    struct sigaction sa;
+    memset(&sa, 0, sizeof sa);
+    sa.sa_handler = on_sigint;
+    sigaction(SIGINT, &sa, NULL);
+    sigaction(SIGTERM, &sa, NULL);
+    lo_run_hooks hooks = {&ctx, progress, cancelled, resolve};
+    json_t *result = NULL;
+    rc = lo_job_run(job, &hooks, &result, &err);
+    lo_job_destroy(job);
+    if (rc) {
+        fprintf(stderr, "landopt solve: %s%s%s\n", err.pointer, err.pointer[0] ? ": " : "",
+                err.text);
+        if (rc == LO_EINVAL || rc == LO_ENOTFOUND) return LO_EXIT_INVALID;
+        if (rc == LO_ECANCELLED) return LO_EXIT_CANCELLED;
+        return LO_EXIT_INTERNAL;
+    }
+    const char *status = json_string_value(json_object_get(result, "status"));
+    if (!status) status = "failed";
+    if (lo_result_write_file(result, fmt, outfile, &err)) {
+        fprintf(stderr, "landopt solve: %s\n", err.text);
+        json_decref(result);
+        return LO_EXIT_INTERNAL;
+    }
+    json_t *sm = json_object_get(result, "summary");
+    fprintf(stderr, "landopt: %s (%s), %lld iterations, %.1f s\n", status,
+            json_string_value(json_object_get(result, "message"))
+                ? json_string_value(json_object_get(result, "message"))
+                : "",
+            (long long)json_integer_value(json_object_get(sm, "iterations")),
+            json_number_value(json_object_get(sm, "solve_seconds")));
+    json_t *diag = json_object_get(result, "diagnosis");
+    for (size_t k = 0; strcmp(status, "optimal") && k < json_array_size(diag) && k < 5; k++)
+        fprintf(stderr, "  %s\n", json_string_value(json_array_get(diag, k)));
+    int code = !strcmp(status, "optimal") || !strcmp(status, "acceptable") ? LO_EXIT_OK
+               : !strcmp(status, "cancelled")                              ? LO_EXIT_CANCELLED
+                                                                           : LO_EXIT_FAILED;
+    json_decref(result);
+    return code;
+}
