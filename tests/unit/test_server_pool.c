@@ -1,0 +1,251 @@
+/*
+ * test_server_pool.c: the worker pool with real processes (fork, pipes, signals, rlimits) over
+ * the test engine (test_server_engine.h): two solves run at once and a third waits; the result
+ * is stored with the final status; progress reaches the store and the event channel; a crash
+ * becomes a failed job naming the signal; the memory limit and the wall-time limit fail a job;
+ * a cancel dismisses a running job through the cancel hook; the resolve hook hands a referenced
+ * job's result to the child; shutdown re-queues what is still running.
+ */
+#include <stdio.h>
+#include <string.h>
+#include <time.h>
+#include <unistd.h>
+
+#include "log.h"
+#include "lo_test.h"
+#include "pool.h"
+#include "test_server_engine.h"
+
+static lo_store *st;
+static lo_events *ev;
+static lo_metrics *me;
+
+static lo_pool *make_pool(int workers, double wall, long mem)
+{
+    lo_pool_config c;
+    memset(&c, 0, sizeof c);
+    c.workers = workers;
+    c.memory_mb = mem;
+    c.max_wall_s = wall;
+    c.kill_grace_s = 0.5;
+    c.progress_store_s = 0;
+    c.max_result_bytes = 1 << 20;
+    lo_job_limits_default(&c.limits);
+    lo_pool *p = NULL;
+    lo_error err;
+    if (lo_pool_create(&c, &te_engine, st, ev, me, &p, &err) || lo_pool_start(p, &err)) {
+        fprintf(stderr, "pool: %s\n", err.text);
+        return NULL;
+    }
+    return p;
+}
+
+static void submit(const char *inputs, char id[LO_JOB_ID_MAX])
+{
+    lo_job_row row;
+    memset(&row, 0, sizeof row);
+    lo_store_new_id(row.id);
+    snprintf(row.process, sizeof row.process, "selftest");
+    snprintf(row.owner, sizeof row.owner, "alice");
+    size_t n = strlen(inputs) + 16;
+    row.inputs = malloc(n);
+    snprintf(row.inputs, n, "{\"inputs\":%s}", inputs);
+    int ex;
+    lo_store_insert(st, &row, NULL, 100, &ex, NULL);
+    snprintf(id, LO_JOB_ID_MAX, "%s", row.id);
+    lo_job_row_cleanup(&row);
+}
+
+static const char *status_of(const char *id, lo_job_row *row)
+{
+    static lo_job_row tmp;
+    lo_job_row *r = row ? row : &tmp;
+    if (lo_store_get(st, id, 0, r, NULL)) return "?";
+    return r->status;
+}
+
+/* Waits until the job is final; returns seconds waited (or -1 on timeout). */
+static double wait_final(const char *id, double timeout)
+{
+    double t0 = lo_mono();
+    while (lo_mono() - t0 < timeout) {
+        const char *s = status_of(id, NULL);
+        if (!strcmp(s, "successful") || !strcmp(s, "failed") || !strcmp(s, "dismissed"))
+            return lo_mono() - t0;
+        usleep(10000);
+    }
+    return -1;
+}
+
+static void test_two_at_once_third_waits(void)
+{
+    lo_pool *p = make_pool(2, 60, 0);
+    ASSERT_TRUE(p);
+    char a[LO_JOB_ID_MAX], b[LO_JOB_ID_MAX], c[LO_JOB_ID_MAX];
+    submit("{\"steps\": 30, \"step_ms\": 20}", a);
+    submit("{\"steps\": 30, \"step_ms\": 20}", b);
+    submit("{\"steps\": 30, \"step_ms\": 20}", c);
+    double t0 = lo_mono();
+    lo_pool_kick(p);
+    usleep(250000);
+    EXPECT_STR_EQ(status_of(a, NULL), "running");
+    EXPECT_STR_EQ(status_of(b, NULL), "running");
+    EXPECT_STR_EQ(status_of(c, NULL), "accepted");
+    EXPECT_INT_EQ(lo_pool_busy(p), 2);
+    lo_job_row row;
+    status_of(a, &row);
+    EXPECT_RANGE(row.progress, 1, 99); /* progress reached the store */
+    ASSERT_TRUE(wait_final(c, 10) >= 0);
+    double total = lo_mono() - t0;
+    /* a and b in parallel (0.6 s), then c (0.6 s): well under the 1.8 s of a serial run */
+    EXPECT_RANGE(total, 1.1, 1.75);
+    EXPECT_STR_EQ(status_of(a, &row), "successful");
+    EXPECT_INT_EQ(row.has_result, 1);
+    EXPECT_STR_EQ(row.result_status, "optimal");
+    char *text = NULL;
+    ASSERT_INT_EQ(lo_store_result(st, c, &text, NULL), 0);
+    json_t *r = json_loads(text, 0, NULL);
+    free(text);
+    EXPECT_INT_EQ(json_integer_value(json_object_get(r, "iterations")), 30);
+    json_decref(r);
+    lo_pool_destroy(p);
+}
+
+/* AddressSanitizer reserves terabytes of address space at start, so RLIMIT_AS cannot be tested
+ * under it (every allocation after the limit would fail, not just the big one). */
+#if defined(__SANITIZE_ADDRESS__)
+#define LO_TEST_RLIMIT 0
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#define LO_TEST_RLIMIT 0
+#endif
+#endif
+#ifndef LO_TEST_RLIMIT
+#define LO_TEST_RLIMIT 1
+#endif
+
+static void test_crash_memory_wall(void)
+{
+    lo_pool *p = make_pool(2, 0.5, LO_TEST_RLIMIT ? 256 : 0);
+    ASSERT_TRUE(p);
+    char crash[LO_JOB_ID_MAX], mem[LO_JOB_ID_MAX], slow[LO_JOB_ID_MAX], err[LO_JOB_ID_MAX];
+    submit("{\"crash\": true}", crash);
+    if (LO_TEST_RLIMIT) submit("{\"alloc_mb\": 1024}", mem);
+    lo_pool_kick(p);
+    ASSERT_TRUE(wait_final(crash, 10) >= 0);
+    lo_job_row row;
+    EXPECT_STR_EQ(status_of(crash, &row), "failed");
+    EXPECT_TRUE(strstr(row.message, "SIGSEGV") != NULL);
+    if (LO_TEST_RLIMIT) {
+        ASSERT_TRUE(wait_final(mem, 10) >= 0);
+        EXPECT_STR_EQ(status_of(mem, &row), "failed");
+        EXPECT_TRUE(strstr(row.message, "SIGABRT") != NULL);
+        EXPECT_TRUE(strstr(row.message, "memory limit") != NULL);
+    }
+    submit("{\"steps\": 1000, \"step_ms\": 10}", slow);
+    submit("{\"error\": true}", err);
+    lo_pool_kick(p);
+    double waited = wait_final(slow, 10);
+    EXPECT_RANGE(waited, 0.3, 2.0);
+    EXPECT_STR_EQ(status_of(slow, &row), "failed");
+    EXPECT_TRUE(strstr(row.message, "wall-time limit") != NULL);
+    ASSERT_TRUE(wait_final(err, 10) >= 0);
+    EXPECT_STR_EQ(status_of(err, &row), "failed");
+    EXPECT_TRUE(strstr(row.message, "asked to fail") != NULL);
+    lo_pool_destroy(p);
+}
+
+static void test_cancel_events_resolve(void)
+{
+    lo_pool *p = make_pool(1, 60, 0);
+    ASSERT_TRUE(p);
+    char a[LO_JOB_ID_MAX], b[LO_JOB_ID_MAX];
+    submit("{\"steps\": 2}", a);
+    lo_pool_kick(p);
+    ASSERT_TRUE(wait_final(a, 10) >= 0);
+    char inputs[200];
+    snprintf(inputs, sizeof inputs,
+             "{\"steps\": 5000, \"step_ms\": 2, \"warm_start\": "
+             "{\"job\": \"%s\"}}",
+             a);
+    submit(inputs, b);
+    lo_events_sub *sub = lo_events_subscribe(ev, b, 0);
+    ASSERT_TRUE(sub);
+    lo_pool_kick(p);
+    int progress = 0, status = 0, final_seen = 0;
+    double t0 = lo_mono();
+    while (lo_mono() - t0 < 10) {
+        char *name = NULL, *data = NULL;
+        long seq;
+        int r = lo_events_next(sub, 0.5, &name, &data, &seq);
+        if (r < 0) break;
+        if (r > 0) {
+            if (!strcmp(name, "progress")) progress++;
+            if (!strcmp(name, "status")) {
+                status++;
+                if (strstr(data, "\"dismissed\"")) final_seen = 1;
+            }
+        }
+        free(name);
+        free(data);
+        if (progress == 20) EXPECT_INT_EQ(lo_pool_cancel(p, b), 1);
+    }
+    lo_events_unsubscribe(sub);
+    EXPECT_TRUE(progress >= 20);
+    EXPECT_TRUE(status >= 2); /* running, dismissed */
+    EXPECT_INT_EQ(final_seen, 1);
+    lo_job_row row;
+    EXPECT_STR_EQ(status_of(b, &row), "dismissed");
+    EXPECT_INT_EQ(row.has_result, 0);
+    EXPECT_INT_EQ(lo_pool_cancel(p, b), 0);
+    /* the resolve hook: a job that references a finished job gets its result */
+    char c[LO_JOB_ID_MAX];
+    snprintf(inputs, sizeof inputs, "{\"steps\": 1, \"warm_start\": {\"job\": \"%s\"}}", a);
+    submit(inputs, c);
+    lo_pool_kick(p);
+    ASSERT_TRUE(wait_final(c, 10) >= 0);
+    char *text = NULL;
+    ASSERT_INT_EQ(lo_store_result(st, c, &text, NULL), 0);
+    json_t *r = json_loads(text, 0, NULL);
+    free(text);
+    EXPECT_INT_EQ(json_integer_value(json_object_get(json_object_get(r, "warm"), "iterations")), 2);
+    json_decref(r);
+    lo_pool_destroy(p);
+}
+
+static void test_shutdown_requeues(void)
+{
+    lo_pool *p = make_pool(1, 60, 0);
+    ASSERT_TRUE(p);
+    char a[LO_JOB_ID_MAX], b[LO_JOB_ID_MAX];
+    submit("{\"steps\": 5, \"step_ms\": 20}", a);
+    submit("{\"steps\": 100000, \"step_ms\": 10}", b);
+    lo_pool_kick(p);
+    ASSERT_TRUE(wait_final(a, 10) >= 0);
+    usleep(200000);
+    EXPECT_STR_EQ(status_of(b, NULL), "running");
+    double t0 = lo_mono();
+    lo_pool_shutdown(p, 0.3);
+    EXPECT_RANGE(lo_mono() - t0, 0.25, 2.0);
+    lo_job_row row;
+    EXPECT_STR_EQ(status_of(b, &row), "accepted");
+    EXPECT_INT_EQ(row.attempts, 1);
+    EXPECT_STR_EQ(status_of(a, NULL), "successful");
+    lo_pool_destroy(p);
+}
+
+int main(void)
+{
+    lo_log_set_level("error");
+    lo_store_open(":memory:", &st, NULL);
+    ev = lo_events_create();
+    me = lo_metrics_create();
+    TEST_RUN(test_two_at_once_third_waits);
+    TEST_RUN(test_crash_memory_wall);
+    TEST_RUN(test_cancel_events_resolve);
+    TEST_RUN(test_shutdown_requeues);
+    lo_events_destroy(ev);
+    lo_metrics_destroy(me);
+    lo_store_close(st);
+    return TEST_DONE();
+}
