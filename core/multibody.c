@@ -223,24 +223,27 @@ typedef struct path_sums {
 
 static void path_collect(const lo_mb *mb, int b, const double w_last[2], path_sums *ps)
 {
-    double rel[2] = {0, 0}, W[2] = {0, 0}, S[2] = {0, 0}, w[2] = {w_last[0], w_last[1]};
+    double r0 = 0, r1 = 0, W0 = 0, W1 = 0, S0 = 0, S1 = 0, w0 = w_last[0], w1 = w_last[1];
     int a = b;
     ps->n = mb->depth[b];
     for (int i = ps->n - 1; i >= 0; i--) {
-        double om = mb->omega[a], al = mb->alpha[a];
-        rel[0] += w[0];
-        rel[1] += w[1];
-        W[0] += om * w[0];
-        W[1] += om * w[1];
-        S[0] += -al * w[0] + om * om * w[1];
-        S[1] += -al * w[1] - om * om * w[0];
-        memcpy(ps->rel[i], rel, sizeof(rel));
-        memcpy(ps->W[i], W, sizeof(W));
-        memcpy(ps->S[i], S, sizeof(S));
+        double om = mb->omega[a], al = mb->alpha[a], om2 = om * om;
+        r0 += w0;
+        r1 += w1;
+        W0 += om * w0;
+        W1 += om * w1;
+        S0 += -al * w0 + om2 * w1;
+        S1 += -al * w1 - om2 * w0;
+        ps->rel[i][0] = r0;
+        ps->rel[i][1] = r1;
+        ps->W[i][0] = W0;
+        ps->W[i][1] = W1;
+        ps->S[i][0] = S0;
+        ps->S[i][1] = S1;
         int par = mb->g.body[a].parent;
         if (par >= 0) {
-            w[0] = mb->o[a][0] - mb->o[par][0];
-            w[1] = mb->o[a][1] - mb->o[par][1];
+            w0 = mb->o[a][0] - mb->o[par][0];
+            w1 = mb->o[a][1] - mb->o[par][1];
         }
         a = par;
     }
@@ -348,13 +351,13 @@ void lo_mb_dynamics(lo_mb *mb, const lo_mb_force *F, double *res, lo_mb_jac *jac
             jadd(jac, 1, x, 0, -dFdvx[x]);
             jadd(jac, 1, x, 1, -dFdvy[x]);
         }
+        double dFq[LO_MB_MAXDEPTH][2], dFqd[LO_MB_MAXDEPTH][2];
         for (int i = 0; i < n; i++) {
             int j = ch[i];
-            double sj = g->body[j - 2].sign, dFq[2], dFqd[2];
-            force_partials(Fc, &ps, i, sj, dFq, dFqd);
+            force_partials(Fc, &ps, i, g->body[j - 2].sign, dFq[i], dFqd[i]);
             for (int x = 0; x < 2; x++) {
-                jadd(jac, 0, x, j, -dFq[x]);
-                jadd(jac, 1, x, j, -dFqd[x]);
+                jadd(jac, 0, x, j, -dFq[i][x]);
+                jadd(jac, 1, x, j, -dFqd[i][x]);
             }
         }
         for (int ik = 0; ik < n; ik++) {
@@ -366,11 +369,10 @@ void lo_mb_dynamics(lo_mb *mb, const lo_mb_force *F, double *res, lo_mb_jac *jac
             jadd(jac, 1, k, 1, -sk * cross2(rk, dFdvy));
             for (int i = 0; i < n; i++) {
                 int j = ch[i], deep = i > ik ? i : ik;
-                double sj = g->body[j - 2].sign, dFq[2], dFqd[2];
+                double sj = g->body[j - 2].sign;
                 double drel[2] = {-sj * ps.rel[deep][1], sj * ps.rel[deep][0]};
-                force_partials(Fc, &ps, i, sj, dFq, dFqd);
-                jadd(jac, 0, k, j, -sk * (cross2(drel, Fc->f) + cross2(rk, dFq)));
-                jadd(jac, 1, k, j, -sk * cross2(rk, dFqd));
+                jadd(jac, 0, k, j, -sk * (cross2(drel, Fc->f) + cross2(rk, dFq[i])));
+                jadd(jac, 1, k, j, -sk * cross2(rk, dFqd[i]));
             }
         }
     }
