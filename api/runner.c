@@ -207,10 +207,24 @@ static int run_selftest(const lo_job *job, run_ctx *rc_, json_t **out, lo_error 
         lo_ocp_result_cleanup(&r);
         return rc;
     }
+    /* midpoint collocation imposes the dynamics with u_c = (u_{i-1} + u_i)/2, so compare that
+     * interval control with the exact one at the interval's midpoint */
     double inertia = p.mass * p.length * p.length, maxerr = 0;
-    for (int k = 0; k < N; k++) {
-        double exact = 6.0 * (1.0 - 2.0 * r.t[k]) * inertia / p.tmax;
-        if (k > 0 && k < N - 1) maxerr = fmax(maxerr, fabs(r.u[k] - exact));
+    for (int k = 1; k < N; k++) {
+        double tc = 0.5 * (r.t[k - 1] + r.t[k]);
+        double exact = 6.0 * (1.0 - 2.0 * tc) * inertia / p.tmax;
+        maxerr = fmax(maxerr, fabs(0.5 * (r.u[k - 1] + r.u[k]) - exact));
+    }
+    double peak = 6.0 * inertia / p.tmax;
+    int passed =
+        (r.status == LO_OCP_OPTIMAL || r.status == LO_OCP_ACCEPTABLE) && maxerr < 0.05 * peak;
+    if (!passed && r.status == LO_OCP_OPTIMAL) {
+        r.status = LO_OCP_FAILED;
+        if (r.ndiag < LO_OCP_DIAG_MAX)
+            snprintf(r.diag[r.ndiag++], LO_OCP_DIAG_LEN,
+                     "selftest: the optimal excitation differs from the closed form by %.3g "
+                     "(allowed %.3g): the solver or the linear algebra misbehaves on this host",
+                     maxerr, 0.05 * peak);
     }
     json_t *series = json_object(), *units = json_object();
     add_series(series, units, "q/theta", "rad", jarray(r.x, N, 2));
@@ -218,11 +232,11 @@ static int run_selftest(const lo_job *job, run_ctx *rc_, json_t **out, lo_error 
     add_series(series, units, "u/torque", "-", jarray(r.u, N, 1));
     const char *status = lo_ocp_status_name(r.status);
     json_t *d = json_pack(
-        "{s:s,s:s,s:s,s:s,s:o,s:o,s:o,s:o,s:o,s:o,s:{s:f,s:s},s:{s:s,s:s,s:s}}", "format",
+        "{s:s,s:s,s:s,s:s,s:o,s:o,s:o,s:o,s:o,s:o,s:{s:f,s:f,s:b,s:s},s:{s:s,s:s,s:s}}", "format",
         "landopt-result/1", "process", "selftest", "status", status, "message", r.message, "time",
         jarray(r.t, N, 1), "series", series, "units", units, "objective", objective_json(&r),
         "solver", solver_json(&r), "diagnosis", diagnosis_json(&r), "verification",
-        "max_u_error_vs_closed_form", maxerr, "problem",
+        "max_u_error_vs_closed_form", maxerr, "allowed", 0.05 * peak, "passed", passed, "problem",
         "double integrator rest-to-rest, minimum effort, 41 nodes, midpoint", "provenance",
         "landopt", lo_version(), "ipopt", lo_ipopt_version(), "problem", "testproblems.h pendulum");
     lo_ocp_result_cleanup(&r);
