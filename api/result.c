@@ -139,7 +139,7 @@ int lo_result_emit(const json_t *result, int format, char **text, size_t *len, l
     if (!json_is_object(result))
         return lo_error_set(err, LO_EINVAL, "", "a result document is a JSON object");
     if (format == LO_FMT_JSON) {
-        char *s = json_dumps(result, JSON_INDENT(1) | JSON_REAL_PRECISION(10));
+        char *s = json_dumps(result, JSON_INDENT(1) | JSON_REAL_PRECISION(12));
         if (!s) return lo_error_set(err, LO_ENOMEM, "", "out of memory");
         *len = strlen(s);
         *text = s;

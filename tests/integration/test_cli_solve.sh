@@ -1,0 +1,136 @@
+#!/bin/bash
+# test_cli_solve.sh: `landopt solve` end to end, in-process (no daemon).
+#  - selftest: a real IPOPT solve, exit 0, status optimal, the closed-form check passed; the
+#    same result as CSV (time + one column per series, units line) and as OpenSim .sto (header);
+#  - invalid jobs exit 3 and print the JSON pointer; text that is not JSON exits 3; a bad command
+#    line exits 2;
+#  - the skier on a very coarse short grid (8 nodes, -0.1..0.06 s, at most 40 iterations): the
+#    exit code matches the result's status (0 only for optimal/acceptable), every series has one
+#    value per node, summary, objective, solver statistics, verification and provenance exist;
+#  - minimize_acl warm-started from that result by job id (resolved from <id>.json next to the
+#    job): the initial posture is held to the baseline's first node;
+#  - SIGINT during a solve cancels it: exit 4, status "cancelled", the partial result written.
+set -euo pipefail
+B="${LANDOPT_BUILD_DIR:?}/clients/cli/landopt"
+S="${LANDOPT_SOURCE_DIR:?}"
+T="${LANDOPT_TEST_TMP:-/tmp/test_cli_solve}"
+mkdir -p "$T"
+fail() { echo "FAIL: $*" >&2; exit 1; }
+expect_exit() { # want, then command
+    local want=$1; shift
+    set +e; "$@"; local got=$?; set -e
+    [ "$got" = "$want" ] || fail "exit $got, expected $want: $*"
+}
+
+# --- selftest, and the writers
+expect_exit 0 "$B" solve "$S/api/examples/selftest.json" -o "$T/self.json" --quiet
+expect_exit 0 "$B" solve "$S/api/examples/selftest.json" -o "$T/self.csv" --format csv --quiet
+expect_exit 0 "$B" solve "$S/api/examples/selftest.json" -o "$T/self.sto" --format sto --quiet
+python3 - "$T" <<'PY'
+import json, sys
+t = sys.argv[1]
+d = json.load(open(t + "/self.json"))
+assert d["status"] == "optimal", d["status"]
+assert d["verification"]["passed"] is True, d["verification"]
+assert d["solver"]["iterations"] > 0 and d["solver"]["wall_s"] > 0
+n = len(d["time"])
+lines = open(t + "/self.csv").read().splitlines()
+assert lines[0].split(",") == ["time"] + list(d["series"]), lines[0]
+assert lines[1].split(",")[0] == "s" and len(lines) == n + 2, (lines[1], len(lines))
+sto = open(t + "/self.sto").read().splitlines()
+assert sto[1:6] == ["version=1", "nRows=%d" % n, "nColumns=%d" % (1 + len(d["series"])),
+                    "inDegrees=no", "endheader"], sto[:6]
+assert sto[6].split("\t")[0] == "time" and len(sto) == 7 + n
+PY
+
+# --- invalid input
+echo '{"process": "track", "inputs": {"grid": {"nodes": "many"}}}' > "$T/bad.json"
+set +e; "$B" solve "$T/bad.json" 2> "$T/bad.err"; rc=$?; set -e
+[ $rc = 3 ] || fail "invalid job exited $rc"
+grep -q "/inputs/grid/nodes" "$T/bad.err" || fail "no pointer in: $(cat "$T/bad.err")"
+echo '{"process": ' > "$T/notjson.json"
+expect_exit 3 "$B" solve "$T/notjson.json" 2>/dev/null
+expect_exit 2 "$B" solve 2>/dev/null
+expect_exit 2 "$B" solve "$T/bad.json" --format xlsx 2>/dev/null
+
+# --- the skier, coarse and short
+cat > "$T/base.job.json" <<'J'
+{"process": "track",
+ "inputs": {"grid": {"t0": -0.1, "t1": 0.06, "nodes": 8},
+            "solver": {"max_iter": 40, "max_wall_s": 60}}}
+J
+set +e; "$B" solve "$T/base.job.json" -o "$T/base.json" 2> "$T/base.err"; rc=$?; set -e
+[ $rc = 0 ] || [ $rc = 1 ] || fail "skier solve exited $rc: $(tail -5 "$T/base.err")"
+grep -q "iter" "$T/base.err" || fail "no progress lines"
+python3 - "$T/base.json" $rc <<'PY'
+import json, math, sys
+d = json.load(open(sys.argv[1])); rc = int(sys.argv[2])
+ok = d["status"] in ("optimal", "acceptable")
+assert (rc == 0) == ok, (rc, d["status"])
+n = len(d["time"]); assert n == 8, n
+assert abs(d["time"][0] + 0.1) < 1e-12 and abs(d["time"][-1] - 0.06) < 1e-12
+s = d["series"]
+for name, v in s.items():
+    assert len(v) == n, name
+    assert name in d["units"], name
+need = ["q/trunk_tx", "qdot/knee_angle_r", "a/vasti_r", "lce/soleus_l", "u/hamstrings_r",
+        "muscle_force/vasti_r", "moment/knee_r_nm_per_kg", "snow/total_normal_bw",
+        "snow/l_tangential_bw", "knee_r/F_acl_n", "knee_l/F_acl_bw", "knee_r/Ftf_bw",
+        "angle/trunk_lean_deg", "angle/knee_flexion_l_deg", "data/knee_angle_r"]
+for k in need: assert k in s, k
+assert len([k for k in s if k.startswith("q/")]) == 25
+# eq. 3c: the hip at the first node is the data's
+assert abs(s["q/trunk_tx"][0] - s["data/trunk_tx"][0]) < 1e-9
+assert abs(s["q/trunk_ty"][0] - s["data/trunk_ty"][0]) < 1e-9
+# bounds
+for k in s:
+    if k.startswith("u/") or k.startswith("a/"):
+        assert all(-1e-6 <= x <= 1 + 1e-6 for x in s[k]), k
+# reporting convention: knee flexion = -knee_angle in degrees
+assert abs(s["angle/knee_flexion_r_deg"][3] + math.degrees(s["q/knee_angle_r"][3])) < 1e-6
+sm = d["summary"]
+for k in ("peak_acl_bw", "peak_grf_bw", "rmsd_deg", "at_peak_acl_r", "iterations"):
+    assert k in sm, k
+assert len(sm["rmsd_deg"]) == 7 and len(sm["rmsd_m"]) == 2
+assert set(d["objective"]) >= {"tracking", "effort", "total"}
+for k in ("iterations", "wall_s", "ipopt_s", "eval_s", "primal_infeasibility"):
+    assert k in d["solver"], k
+v = d["verification"]
+assert "max_q_drift_deg" in v and "max_trunk_drift_m" in v, v
+p = d["provenance"]
+assert len(p["model_hash"]) == 16 and len(p["data_hash"]) == 16 and p["estimates"], p
+assert len(d["stick"]) == n and len(d["stick"][0]) == 46
+print("skier: %s after %d iterations, %.1f s" % (d["status"], sm["iterations"], sm["solve_seconds"]))
+PY
+
+# --- warm start by job id, initial posture held to the baseline's
+cat > "$T/acl.job.json" <<'J'
+{"process": "minimize_acl",
+ "inputs": {"grid": {"t0": -0.1, "t1": 0.06, "nodes": 8},
+            "warm_start": {"job": "base"},
+            "solver": {"max_iter": 5, "max_wall_s": 60}}}
+J
+set +e; "$B" solve "$T/acl.job.json" -o "$T/acl.json" --quiet 2> "$T/acl.err"; rc=$?; set -e
+[ $rc = 0 ] || [ $rc = 1 ] || fail "minimize_acl exited $rc: $(tail -5 "$T/acl.err")"
+grep -q "resolved from" "$T/acl.err" || fail "warm start not resolved: $(cat "$T/acl.err")"
+python3 - "$T/base.json" "$T/acl.json" <<'PY'
+import json, sys
+b = json.load(open(sys.argv[1])); a = json.load(open(sys.argv[2]))
+assert a["weight"] == 1.0 and "acl" in a["objective"], a["objective"]
+for k, v in b["series"].items():
+    if k.startswith("q/"):
+        assert abs(a["series"][k][0] - v[0]) < 1e-9, (k, a["series"][k][0], v[0])
+PY
+echo '{"process": "minimize_acl", "inputs": {"warm_start": {"job": "nosuchjob"}}}' > "$T/ref.json"
+expect_exit 3 "$B" solve "$T/ref.json" --quiet 2>/dev/null
+
+# --- SIGINT cancels
+sed 's/"max_iter": 40/"max_iter": 3000/' "$T/base.job.json" > "$T/long.job.json"
+"$B" solve "$T/long.job.json" -o "$T/long.json" --quiet 2> "$T/long.err" &
+pid=$!
+sleep 3
+kill -INT $pid
+set +e; wait $pid; rc=$?; set -e
+[ $rc = 4 ] || fail "cancelled solve exited $rc: $(tail -3 "$T/long.err")"
+python3 -c "import json,sys; d=json.load(open(sys.argv[1])); assert d['status']=='cancelled', d['status']" "$T/long.json"
+echo "test_cli_solve: ok"
