@@ -1,0 +1,75 @@
+/*
+ * ocp_model.c: the skier model (core/model.h) seen as an lo_dae (ocp.h), so the collocation and
+ * the IPOPT adapter treat it like any other implicit DAE f(x, xdot, u) = 0.
+ *
+ * Sizes: nx = LO_NX = 82 states [q, qdot, a, lce], nu = LO_NU = 16 excitations, nf = LO_NX
+ * residuals in model.h's row order. Row names say which equation of which coordinate or muscle
+ * a residual is, so a diagnosis reads "multibody/knee_angle_r at t = 0.033 s":
+ *   rows  0..24  "kinematics/<coord>"   qdot - dq/dt                       [m/s or rad/s]
+ *   rows 25..49  "multibody/<coord>"    M qddot + c - Q                    [N or N m]
+ *   rows 50..65  "activation/<muscle>"  He et al. 1991                     [1/s]
+ *   rows 66..81  "contraction/<muscle>" McLean et al. 2003 (gait2d form)   [Fmax]
+ * Variable names are lo_state_name() ("q/knee_angle_r", "a/vasti_r", ...) and "u/<muscle>".
+ * The model is borrowed as ctx; its patterns and evaluation are used as they are.
+ */
+#include <stdio.h>
+#include <string.h>
+
+#include "model.h"
+#include "ocp.h"
+
+static int model_eval(void *ctx, const double *x, const double *xdot, const double *u, double *f,
+                      double *jx, double *jxdot, double *ju)
+{
+    return lo_model_eval((lo_model *)ctx, x, xdot, u, f, jx, jxdot, ju);
+}
+
+static void model_row_name(void *ctx, int r, char *buf, size_t len)
+{
+    const char *name = NULL, *kind = "?";
+    if (r >= LO_F_KIN && r < LO_F_MB) {
+        kind = "kinematics";
+        name = lo_coord_name(r - LO_F_KIN);
+    } else if (r >= LO_F_MB && r < LO_F_ACT) {
+        kind = "multibody";
+        name = lo_coord_name(r - LO_F_MB);
+    } else if (r >= LO_F_ACT && r < LO_F_CON) {
+        kind = "activation";
+        name = lo_muscle_name(r - LO_F_ACT);
+    } else if (r >= LO_F_CON && r < LO_NX) {
+        kind = "contraction";
+        name = lo_muscle_name(r - LO_F_CON);
+    }
+    snprintf(buf, len, "%s/%s", kind, name ? name : "?");
+}
+
+static void model_var_name(void *ctx, int v, char *buf, size_t len)
+{
+    const char *name = NULL;
+    if (v >= 0 && v < LO_NX) {
+        name = lo_state_name(v);
+        snprintf(buf, len, "%s", name ? name : "?");
+    } else {
+        name = lo_muscle_name(v - LO_NX);
+        snprintf(buf, len, "u/%s", name ? name : "?");
+    }
+}
+
+int lo_ocp_dae_from_model(struct lo_model *m, lo_dae *dae, lo_error *err)
+{
+    if (!m || !dae) return lo_error_set(err, LO_EINVAL, "", "missing model or DAE");
+    memset(dae, 0, sizeof *dae);
+    dae->nx = LO_NX;
+    dae->nu = LO_NU;
+    dae->nf = LO_NX;
+    dae->eval = model_eval;
+    dae->ctx = m;
+    dae->jx = lo_model_pattern(m, LO_JAC_X);
+    dae->jxdot = lo_model_pattern(m, LO_JAC_XDOT);
+    dae->ju = lo_model_pattern(m, LO_JAC_U);
+    dae->row_name = model_row_name;
+    dae->var_name = model_var_name;
+    if (!dae->jx || !dae->jxdot || !dae->ju)
+        return lo_error_set(err, LO_EINTERNAL, "", "the model has no Jacobian patterns");
+    return 0;
+}
