@@ -7,10 +7,12 @@
  * flag. eval reads a state by names (format in the usage text below), completes it (missing
  * entries zero, missing fibre lengths from static muscle equilibrium) and prints the residuals of
  * the implicit dynamics, muscle forces and lengths, passive, muscle and net moments, the snow
- * forces per ski segment and per ski, and the energies. Both print one JSON object on stdout;
+ * forces per ski segment and per ski, the knee loads and ACL force of each side (lo_knee_eval,
+ * core/knee.h) and the energies. Both print one JSON object on stdout;
  * errors go to stderr as one line naming the field, with exit status 3 (invalid input).
  */
 #include "cli.h"
+#include "knee.h"
 #include "lo_error.h"
 #include "model.h"
 #include "model_json.h"
@@ -35,7 +37,8 @@ static void usage(FILE *out)
         "          pointer, value, unit, allowed range, provenance, estimate flag, doc),\n"
         "          \"estimates\", \"knee\", \"model\" (a complete model file) and \"model_hash\".\n"
         "eval      evaluates the model at the state in STATE.json and prints residuals,\n"
-        "          muscle forces and lengths, moments, snow forces and energies as JSON.\n"
+        "          muscle forces and lengths, moments, snow forces, knee loads (axial and\n"
+        "          anterior loads, tibiofemoral and ACL force per side [N]) and energies.\n"
         "--model FILE  a model file overriding any subset of the default skier: the shape of\n"
         "          \"model\" in the describe output, e.g. {\"snow\": {\"stiffness\": 2e6}}.\n"
         "\n"
@@ -43,7 +46,7 @@ static void usage(FILE *out)
         "  {\"q\":    {\"trunk_ty\": 1.0, \"knee_angle_r\": -0.7, ...},   coordinates [m, rad]\n"
         "   \"qdot\": {\"trunk_tx\": 20, ...},                         rates [m/s, rad/s]\n"
         "   \"a\":    {\"vasti_r\": 0.3, ...},                         activations [-]\n"
-        "   \"lce\":  {\"vasti_r\": 1.0, ...},            fibre lengths [Lceopt]\n"
+        "   \"lce\":  {\"vasti_r\": 1.0, ...},                         fibre lengths [Lceopt]\n"
         "   \"xdot\": {\"qdot/trunk_ty\": -9.81, \"a/vasti_r\": 0, ...},  state rates by\n"
         "             state name (q/<coord>, qdot/<coord>, a/<muscle>, lce/<muscle>)\n"
         "   \"u\":    {\"vasti_r\": 0.5, ...}}                         excitations [-]\n"
@@ -220,9 +223,26 @@ static json_t *eval_doc(lo_model *m, const double *x, const double *xdot, const 
         json_pack("{s:o, s:[f,f], s:[f,f], s:[f,f], s:f}", "points", pts, "right",
                   out.snow_force[0][0], out.snow_force[0][1], "left", out.snow_force[1][0],
                   out.snow_force[1][1], "total", tx, ty, "normal_bw", ty / bw);
-    return json_pack("{s:s, s:f, s:o, s:o, s:o, s:o, s:{s:f, s:f}}", "model_hash", hash,
+    json_t *knee = json_object();
+    for (int side = 0; knee && side < 2; side++) {
+        lo_knee_loads k;
+        if (lo_knee_eval(m, (enum lo_side)side, x, xdot, &k, NULL, NULL)) {
+            fprintf(stderr, "landopt model: knee evaluation failed (not finite)\n");
+            json_decref(knee);
+            knee = NULL;
+            break;
+        }
+        json_object_set_new(
+            knee, side == LO_RIGHT ? "right" : "left",
+            json_pack("{s:f, s:f, s:f, s:f, s:f, s:f, s:f, s:f, s:f, s:f, s:f, s:f, s:f}",
+                      "flexion_deg", k.theta_deg, "fax", k.fax, "fap", k.fap, "fq", k.fq, "fh",
+                      k.fh, "fg", k.fg, "phi_q_deg", k.phi_q_deg, "phi_h_deg", k.phi_h_deg, "ftf",
+                      k.ftf, "flig", k.flig, "f_acl_linear", k.f_acl_linear, "f_acl", k.f_acl,
+                      "f_acl_bw", k.f_acl / bw));
+    }
+    return json_pack("{s:s, s:f, s:o, s:o, s:o, s:o, s:o*, s:{s:f, s:f}}", "model_hash", hash,
                      "body_weight", bw, "residuals", res, "muscles", mus, "moments", mom, "snow",
-                     snow, "energy", "kinetic", out.energy_kinetic, "potential",
+                     snow, "knee", knee, "energy", "kinetic", out.energy_kinetic, "potential",
                      out.energy_potential);
 }
 

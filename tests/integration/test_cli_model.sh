@@ -4,7 +4,7 @@
 #    paper moment signs, and every parameter with unit, provenance and estimate flag;
 #  - a model file overrides a value (and changes the model hash);
 #  - eval on a landing state (right ski just in the snow, 25 m/s down the slope, falling at
-#    5 m/s) prints residuals, muscle forces, moments, snow forces and energies; with lcedot = 0
+#    5 m/s) prints residuals, muscle forces, moments, snow forces, knee loads and energies; with lcedot = 0
 #    and lce from static equilibrium every contraction residual is zero;
 #  - a bad model file or state file exits 3 and names the field.
 set -euo pipefail
@@ -106,6 +106,11 @@ assert s["right"][0] < 0                                  # friction against sli
 assert abs(s["total"][1] - s["right"][1] - s["left"][1]) < 1e-6
 assert "net" in d["moments"]["knee_angle_r"]
 assert d["energy"]["kinetic"] > 0.5 * 90 * 25 ** 2
+k = d["knee"]
+assert abs(k["right"]["flexion_deg"] - 0.7 * 180 / 3.141592653589793) < 1e-9, k
+assert abs(k["left"]["flexion_deg"] - 0.8 * 180 / 3.141592653589793) < 1e-9, k
+assert all(k[s]["f_acl"] >= 0 and k[s]["fax"] == k[s]["fax"] for s in ("right", "left"))
+assert abs(k["right"]["fq"] - m["vasti_r"]["force"] - m["rectus_femoris_r"]["force"]) < 1e-6
 print("eval ok: right ski %.0f N normal (%.2f BW), kinetic energy %.0f J" %
       (s["right"][1], s["normal_bw"], d["energy"]["kinetic"]))
 EOF
