@@ -8,7 +8,7 @@ slope-aligned frame, x down the landing slope, y normal to it, snow at y = 0; tr
 the hip position [m]; trunk_tilt ccw positive (backwards) from the slope normal; hip_flexion > 0
 in flexion, knee_angle < 0 in flexion, ankle_angle > 0 in dorsiflexion. Angles are written in
 degrees. Time 0 is the touchdown of the right ski (the first contact); the window is the paper's,
-t0 = -0.1 s to t1 = 0.27 s (peak knee flexion).
+t0 = -0.1 s to t1 = 0.27 s (peak knee flexion), sampled 25 ms beyond it on both sides.
 
 How it is built (data/README.md says the same in prose, with every number's source):
 
@@ -109,6 +109,8 @@ SIGMA = {"trunk_tx": 0.03, "trunk_ty": 0.02, "trunk_tilt": 2.5, "hip_flexion_r":
          "ankle_angle_l": 5.0}
 SEED = 20201113          # the paper's online publication date
 RATE_HZ = 200.0
+MARGIN = 0.025           # samples extend this far beyond the window on both sides [s], so that
+                         # splines and their derivatives at t0 and t1 are interior values
 
 
 def hermite(knots, t):
@@ -360,8 +362,8 @@ def main():
     ap.add_argument("--slope", type=float, default=SLOPE_DEG, help="landing slope [deg]")
     ap.add_argument("--summary", action="store_true", help="print the checks as JSON")
     args = ap.parse_args()
-    n = int(round((T1 - T0) * RATE_HZ)) + 1
-    times = [round(T0 + i / RATE_HZ, 6) for i in range(n)]
+    n = int(round((T1 - T0 + 2 * MARGIN) * RATE_HZ)) + 1
+    times = [round(T0 - MARGIN + i / RATE_HZ, 6) for i in range(n)]
     land = Landing(args.slope)
     clean = land.build(times)
     # the reference itself is noise-free; the noisy variant (only a CSV) adds the seeded noise
@@ -393,6 +395,7 @@ def main():
             "at_touchdown": {k: clean[k][times.index(0.0)] for k in SIGNALS},
             "at_t1": {k: clean[k][-1] for k in SIGNALS},
             "peak_knee_flexion_time_s": {"r": times[ipk], "l": times[ipl]},
+            "samples": n, "first_time_s": times[0], "last_time_s": times[-1],
             "ranges": {k: [min(clean[k]), max(clean[k])] for k in SIGNALS},
         }
         json.dump(summ, sys.stdout, indent=1)

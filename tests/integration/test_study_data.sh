@@ -40,7 +40,7 @@ if not (s["min_clearance_before_td_r_m"] > 0.01 and s["min_clearance_before_td_l
 # the three formats carry the same samples
 rows = [r for r in csv.reader(open(data + "/reference_landing.csv")) if r and not r[0].startswith("#")]
 head, units, body = rows[0], rows[1], rows[2:]
-if units[:3] != ["s", "m", "m"] or len(body) != 75:
+if units[:3] != ["s", "m", "m"] or len(body) != 85:
     sys.exit("FAIL: CSV units row or sample count wrong: %s, %d" % (units, len(body)))
 js = json.load(open(data + "/reference_landing.json"))
 mot = [l.rstrip("\n").split("\t") for l in open(data + "/reference_landing.mot")]
@@ -51,8 +51,8 @@ for i, r in enumerate(body):
         w = js["time"][i] if j == 0 else js["signals"][name][i]
         if v != w or v != float(mot[i][j]):
             sys.exit("FAIL: %s sample %d differs between CSV, JSON and .mot" % (name, i))
-if float(body[0][0]) != -0.1 or float(body[-1][0]) != 0.27:
-    sys.exit("FAIL: window is not -0.1 .. 0.27 s")
+if float(body[0][0]) != -0.125 or float(body[-1][0]) != 0.295:
+    sys.exit("FAIL: samples do not span the window -0.1 .. 0.27 s plus 25 ms on both sides")
 # the noisy variant differs from the clean one by about the stated sigma
 sig = json.load(open(data + "/reference_landing_sigma.json"))
 noisy = [r for r in csv.reader(open(data + "/reference_landing_noisy.csv")) if r and not r[0].startswith("#")][2:]
