@@ -93,6 +93,17 @@ static const char *const state_names[LO_NX] = {"q/trunk_tx",         "q/trunk_ty
                                                "lce/soleus_l",       "lce/tibialis_anterior_l"};
 #undef LO_Q_
 
+static const char *const body_names[LO_NBODY] = {
+    "trunk",      "thigh_r",    "shank_r",    "foot_r",     "thigh_l",    "shank_l",
+    "foot_l",     "ski_r_seg1", "ski_r_seg2", "ski_r_seg3", "ski_r_seg4", "ski_r_seg6",
+    "ski_r_seg7", "ski_r_seg8", "ski_r_seg9", "ski_l_seg1", "ski_l_seg2", "ski_l_seg3",
+    "ski_l_seg4", "ski_l_seg6", "ski_l_seg7", "ski_l_seg8", "ski_l_seg9"};
+
+const char *lo_body_name(int b)
+{
+    return b >= 0 && b < LO_NBODY ? body_names[b] : NULL;
+}
+
 const char *lo_coord_name(int i)
 {
     return i >= 0 && i < LO_NQ ? coord_names[i] : NULL;

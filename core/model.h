@@ -124,11 +124,20 @@ const lo_sparse_pattern *lo_model_pattern(const lo_model *m, enum lo_jac which);
 int lo_model_eval(lo_model *m, const double *x, const double *xdot, const double *u, double *f,
                   double *jx, double *jxdot, double *ju);
 
+/* Bodies, in the order of lo_model_outputs.body_points: 0 trunk; 1, 2, 3 right thigh, shank and
+ * foot; 4, 5, 6 the same left; 7..14 the right ski's free segments in the order of the joints
+ * that move them (ski_r_joint1..8 move segments 1, 2, 3, 4, 6, 7, 8, 9; segment 5 is part of the
+ * foot); 15..22 the left ski's. Names: "trunk", "thigh_r", "shank_r", "foot_r", ...,
+ * "ski_r_seg1" .. "ski_r_seg9" (no "ski_r_seg5"). Static string; NULL out of range. */
+const char *lo_body_name(int b);
+
 /* What a person needs from one state (x, xdot); all in SI and the slope frame. */
 typedef struct lo_model_outputs {
-    double body_points[LO_NBODY][2][2]; /* each body's proximal and distal point [m]; for the
-                                           trunk hip and shoulder, for ski segments tail-side
-                                           and tip-side ends */
+    double body_points[LO_NBODY][2][2]; /* each body's proximal point (its joint with the
+                                           parent) and distal point [m]: trunk hip, shoulder;
+                                           thigh hip, knee; shank knee, ankle; foot ankle, toe;
+                                           a ski segment its joint towards the boot, then its
+                                           far end (tail side for segments 1..4) */
     double contact_point[LO_NCONTACT][2]; /* snow contact points, right ski tail..tip, then left */
     double contact_force[LO_NCONTACT][2]; /* snow force on each point: [0] tangential (x),
                                              [1] normal (y) [N] */
@@ -153,7 +162,10 @@ int lo_model_inverse_dynamics(lo_model *m, const double *q, const double *qdot,
 /* Force [N] (slope frame) that the parent segment exerts on the child at coordinate i's joint
  * (e.g. LO_Q_KNEE_R: thigh on shank), from inverse dynamics of the sub-tree below that joint
  * (its inertia, gravity and snow forces). dF_dx (2 x LO_NX, row-major) and dF_dxdot (2 x LO_NX)
- * receive the exact derivatives when not NULL. */
+ * receive the exact derivatives when not NULL. For i = 0, 1, 2 (the trunk's coordinates) the
+ * sub-tree is the whole skier: F is then the net force the motion needs beyond gravity and snow
+ * (zero for a state that satisfies the dynamics). Returns 0, LO_EINVAL for i out of range or
+ * LO_EDOMAIN. Never allocates. */
 int lo_model_joint_reaction(lo_model *m, int i, const double *x, const double *xdot, double F[2],
                             double *dF_dx, double *dF_dxdot);
 
@@ -161,8 +173,10 @@ int lo_model_joint_reaction(lo_model *m, int i, const double *x, const double *x
  * nonzero only in the q and lce columns). */
 int lo_model_muscle_forces(lo_model *m, const double *x, double *F, double *dF_dx);
 
-/* The absolute angle [rad] of the shank of one side in the slope frame (the tibia's long axis
- * points from ankle to knee along the shank's local +y). */
+/* The absolute angle [rad] of the shank of one side in the slope frame: the angle of the tibia's
+ * long axis (ankle to knee, the shank's local +y) from the slope normal, ccw positive, so
+ * trunk_tilt + hip_flexion + knee_angle. Zero for an upright leg; negative when the shank leans
+ * forward (knee ahead of the ankle, +x). */
 double lo_model_shank_angle(const double *q, enum lo_side side);
 
 /* Forward simulation: integrates f(x, xdot, u(t)) = 0 from x0 over times t[0..n-1] (any spacing)

@@ -337,6 +337,11 @@ static void test_names(void)
     EXPECT_STR_EQ(lo_coord_name(LO_Q_KNEE_R), "knee_angle_r");
     EXPECT_STR_EQ(lo_coord_name(LO_Q_SKI_L_J1 + 7), "ski_l_joint8");
     EXPECT_STR_EQ(lo_muscle_name(LO_M_TIBANT_L), "tibialis_anterior_l");
+    EXPECT_STR_EQ(lo_body_name(0), "trunk");
+    EXPECT_STR_EQ(lo_body_name(LO_B_SHANK_L), "shank_l");
+    EXPECT_STR_EQ(lo_body_name(LO_B_SKI_R + 4), "ski_r_seg6");
+    EXPECT_STR_EQ(lo_body_name(LO_NBODY - 1), "ski_l_seg9");
+    EXPECT_TRUE(lo_body_name(LO_NBODY) == NULL);
     EXPECT_STR_EQ(lo_state_name(LO_X_LCE + LO_M_VASTI_R), "lce/vasti_r");
     EXPECT_STR_EQ(lo_state_name(LO_X_QD + LO_Q_TRUNK_TILT), "qdot/trunk_tilt");
     EXPECT_STR_EQ(lo_state_name(LO_X_A + LO_M_GLUTEI_L), "a/glutei_l");
