@@ -351,8 +351,34 @@ static void test_drop(void)
     lo_model_destroy(m);
 }
 
+/* a state Newton cannot handle (a non-finite fibre length) ends with LO_ENOCONV naming the
+ * time; bad arguments are refused */
+static void test_failure_reported(void)
+{
+    lo_model_params p;
+    lo_model_params_default(&p);
+    lo_model *m = NULL;
+    ASSERT_INT_EQ(lo_model_create(&p, &m, NULL), 0);
+    double x0[LO_NX] = {0}, t[3] = {0, 0.01, 0.02}, u[3 * LO_NU] = {0}, xs[3 * LO_NX];
+    x0[LO_Q_TRUNK_TY] = 2;
+    for (int i = 0; i < LO_NMUS; i++)
+        x0[LO_X_LCE + i] = 1;
+    lo_error err;
+    ASSERT_INT_EQ(lo_model_simulate(m, x0, t, 3, u, xs, &err), 0);
+    x0[LO_X_LCE + 3] = NAN;
+    EXPECT_INT_EQ(lo_model_simulate(m, x0, t, 3, u, xs, &err), LO_ENOCONV);
+    EXPECT_INT_EQ(err.code, LO_ENOCONV);
+    EXPECT_TRUE(strstr(err.text, "t = 0 s") != NULL);
+    fprintf(stderr, "failure: %s\n", err.text);
+    double tbad[3] = {0, 0.01, 0.01};
+    EXPECT_INT_EQ(lo_model_simulate(m, x0, tbad, 3, u, xs, &err), LO_EINVAL);
+    EXPECT_INT_EQ(lo_model_simulate(m, x0, t, 0, u, xs, &err), LO_ELIMIT);
+    lo_model_destroy(m);
+}
+
 int main(void)
 {
+    TEST_RUN(test_failure_reported);
     TEST_RUN(test_energy_swing);
     TEST_RUN(test_energy_drop_conservative);
     TEST_RUN(test_energy_dissipative);
