@@ -12,9 +12,10 @@
  *
  * The daemon is --url or $LANDOPT_URL (default http://127.0.0.1:8080), the bearer token --token
  * or $LANDOPT_TOKEN. Exit codes (cli.h) are what CI pipelines branch on: 0 success; 1 the job
- * failed (or `wait` gave up at --timeout); 3 the daemon rejected the job or id (400/404/413/422);
- * 4 the job was cancelled (dismissed); 5 the daemon could not be reached; 6 the token was
- * refused (401/403); 7 anything else. Errors are printed from the daemon's problem+json
+ * failed, or finished with a result whose status is not optimal/acceptable (resultStatus in the
+ * status document), or `wait` gave up at --timeout; 3 the daemon rejected the job or id
+ * (400/404/413/422); 4 the job was cancelled (dismissed); 5 the daemon could not be reached; 6 the
+ * token was refused (401/403); 7 anything else. Errors are printed from the daemon's problem+json
  * document (title, detail, and the JSON pointer to the offending field).
  *
  * Output: human text by default; with --json exactly one JSON document on stdout (the status
@@ -535,7 +536,12 @@ static void lo_wait_draw(lo_wait *w)
 static void lo_wait_take(lo_wait *w, const json_t *d)
 {
     const char *s;
-    if ((s = lo_str(d, "status", NULL))) snprintf(w->status, sizeof w->status, "%s", s);
+    int same_state = 1;
+    if ((s = lo_str(d, "status", NULL))) {
+        same_state = !strcmp(s, w->status);
+        snprintf(w->status, sizeof w->status, "%s", s);
+    }
+    double before = w->progress;
     if ((s = lo_str(d, "message", NULL))) snprintf(w->message, sizeof w->message, "%s", s);
     if ((s = lo_str(d, "stage", NULL))) snprintf(w->stage, sizeof w->stage, "%s", s);
     json_t *v;
@@ -543,6 +549,8 @@ static void lo_wait_take(lo_wait *w, const json_t *d)
         w->progress = json_number_value(v);
     else if (json_is_number(v = json_object_get(d, "fraction")))
         w->progress = 100.0 * json_number_value(v);
+    /* replayed or stored events can lag the stream: progress only rises within one state */
+    if (same_state && w->progress < before) w->progress = before;
     if (json_is_integer(v = json_object_get(d, "iteration"))) {
         w->iteration = (long)json_integer_value(v);
         w->have_iter = 1;
@@ -625,6 +633,10 @@ int lo_cmd_wait_job(const lo_http_client *c, const char *job, double timeout_s, 
         code = LO_EXIT_FAILED;
     } else if (!code) {
         code = lo_exit_for_job_status(w.status);
+        /* a job that ran to the end but whose solve did not converge is a failure for CI */
+        const char *rs = lo_str(st, "resultStatus", NULL);
+        if (code == LO_EXIT_OK && rs && strcmp(rs, "optimal") && strcmp(rs, "acceptable"))
+            code = strcmp(rs, "cancelled") ? LO_EXIT_FAILED : LO_EXIT_CANCELLED;
         if (json)
             lo_remote_print_json(st);
         else

@@ -310,6 +310,12 @@ class Client:
                 for k, v in src.items():
                     if k == "fraction" and isinstance(v, (int, float)) and "progress" not in src:
                         k, v = "progress", 100.0 * v
+                    if (k == "progress" and isinstance(v, (int, float))
+                            and isinstance(state.get("progress"), (int, float))
+                            and src.get("status", state.get("status")) == state.get("status")):
+                        # replayed or stored events can lag the stream: progress only rises
+                        # while the state stays the same
+                        v = max(v, state["progress"])
                     if state.get(k) != v:
                         state[k] = v
                         changed = True

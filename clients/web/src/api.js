@@ -170,11 +170,16 @@ function mergeEvent(st, d) {
   if (!d || typeof d !== 'object') return st;
   const take = (o) => {
     if (!o || typeof o !== 'object') return;
+    const prevStatus = st.status;
     for (const k of ['status', 'message', 'stage', 'processID', 'created', 'started', 'finished']) {
       if (typeof o[k] === 'string') st[k] = o[k];
     }
+    const before = st.progress;
+    const sameState = typeof o.status !== 'string' || o.status === prevStatus;
     if (typeof o.progress === 'number') st.progress = o.progress;
     else if (typeof o.fraction === 'number') st.progress = 100 * o.fraction;
+    // replayed or stored events can lag the stream: progress only rises within one state
+    if (sameState && typeof before === 'number' && st.progress < before) st.progress = before;
     if (typeof o.iteration === 'number') {
       st.iteration = o.iteration;
       st.objective = o.objective;

@@ -176,6 +176,20 @@ function drawFigures(parent, runs) {
   const win = aclWindowOf(runs);
   const add = (p) => p && plots.push(p);
   const base = runs[0].result;
+  const names = Object.keys(base.series || {});
+  if (!names.some((n) => n.startsWith('knee_') || n.startsWith('a/'))) {
+    // not a skier result (the selftest's test problem): one panel per series
+    const g = section(parent, 'fig-series', 'Series', 'This result is not a skier landing: its series as they are.');
+    for (const name of names.slice(0, 40)) {
+      const unit = (base.units && base.units[name]) || '';
+      add(
+        makePanel(g, name, unit,
+          runs.map((run, k) => ({ label: run.label, t: run.result.time, y: seriesOf(run, name), color: EXTRA_COLORS[k], dash: RUN_DASH[k] })),
+          { noTouchdown: true }),
+      );
+    }
+    return plots;
+  }
 
   // Fig.: ACL force of both knees.
   let g = section(parent, 'fig-acl', 'ACL force', 'Right (red) and left (blue) knee; touchdown at 0, the shaded band is the ACL window of the objective.');

@@ -121,8 +121,10 @@ class StickAnimation {
     const w = Math.max(320, Math.min(1100, this.container.clientWidth || 900));
     const e = this.ext;
     const aspect = (e.ymax - e.ymin) / (e.xmax - e.xmin);
-    this.canvas.width = w;
-    this.canvas.height = Math.max(200, Math.min(520, Math.round(w * aspect)));
+    const h = Math.max(200, Math.min(480, Math.round(w * aspect)));
+    // when the height is the limit, narrow the canvas to the figure's own aspect
+    this.canvas.width = Math.max(320, Math.min(w, Math.round(h / aspect)));
+    this.canvas.height = h;
   }
 
   play() {
@@ -159,7 +161,8 @@ class StickAnimation {
     const e = this.ext;
     const s = Math.min(c.width / (e.xmax - e.xmin), c.height / (e.ymax - e.ymin));
     const hip = this.hipAt(this.t);
-    const X = (x) => (x - hip - e.xmin) * s;
+    const ox = (c.width - (e.xmax - e.xmin) * s) / 2; // centre the figure
+    const X = (x) => ox + (x - hip - e.xmin) * s;
     const Y = (y) => c.height - (y - e.ymin) * s;
     ctx.clearRect(0, 0, c.width, c.height);
     // snow
@@ -172,8 +175,8 @@ class StickAnimation {
     ctx.lineTo(c.width, Y(0));
     ctx.stroke();
     ctx.fillStyle = '#7a9cc6';
-    const first = Math.floor((hip + e.xmin) / 0.5) * 0.5;
-    for (let x = first; x < hip + e.xmax; x += 0.5) {
+    const first = Math.floor((hip + e.xmin - ox / s) / 0.5) * 0.5;
+    for (let x = first; X(x) < c.width; x += 0.5) {
       ctx.fillRect(X(x) - 1, Y(0), 2, 6);
     }
     this.frames.forEach((frames, k) => {

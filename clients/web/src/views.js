@@ -173,13 +173,13 @@ async function viewSubmit(root) {
         <select name="process" id="process"></select>
         <p class="note" id="process-doc"></p>
       </fieldset>
-      <fieldset data-pointer="/inputs/tracking"><legend>Tracking data</legend>
+      <fieldset class="skier" data-pointer="/inputs/tracking"><legend>Tracking data</legend>
         <label><input type="radio" name="source" value="reference" checked> the bundled reference landing</label>
         <label><input type="radio" name="source" value="file"> a file (CSV, JSON or OpenSim .mot)</label>
         <input type="file" name="file" id="file" accept=".csv,.json,.mot,.txt" disabled>
         <label>angles in the file <select name="angle_unit" id="angle_unit"><option value="">as the file says</option><option value="deg">degrees</option><option value="rad">radians</option></select></label>
       </fieldset>
-      <fieldset><legend>Objective weights</legend>
+      <fieldset class="skier"><legend>Objective weights</legend>
         <label data-pointer="/inputs/weights/tracking">tracking <input name="w_tracking" type="number" step="any" min="0" placeholder="1"></label>
         <label data-pointer="/inputs/weights/effort">effort <input name="w_effort" type="number" step="any" min="0" placeholder="10"></label>
         <label data-pointer="/inputs/weights/acl">ACL <input name="w_acl" type="number" step="any" min="0" placeholder="process default"></label>
@@ -210,7 +210,11 @@ async function viewSubmit(root) {
   }
   sel.innerHTML = ids.map((id) => `<option value="${esc(id)}">${esc(id)}</option>`).join('');
   if (ids.includes('study')) sel.value = 'study';
-  const showDoc = () => (doc.textContent = descriptions[sel.value] || '');
+  // a selftest solves a fixed test problem: it takes solver options only
+  const showDoc = () => {
+    doc.textContent = descriptions[sel.value] || '';
+    form.querySelectorAll('fieldset.skier').forEach((f) => (f.disabled = sel.value === 'selftest'));
+  };
   sel.addEventListener('change', showDoc);
   showDoc();
   const file = root.querySelector('#file');
@@ -224,8 +228,11 @@ async function viewSubmit(root) {
     form.querySelectorAll('.invalid').forEach((el) => el.classList.remove('invalid'));
     msg.innerHTML = '';
     const inputs = {};
+    const skier = sel.value !== 'selftest';
     try {
-      if (form.source.value === 'file') {
+      if (!skier) {
+        /* solver options only */
+      } else if (form.source.value === 'file') {
         const f = file.files[0];
         if (!f) throw new Error('choose a tracking file, or the reference landing');
         const ext = (f.name.split('.').pop() || '').toLowerCase();
@@ -234,7 +241,7 @@ async function viewSubmit(root) {
       } else {
         inputs.tracking = { reference: 'reference_landing' };
       }
-      if (form.angle_unit.value) inputs.tracking.angle_unit = form.angle_unit.value;
+      if (skier && form.angle_unit.value) inputs.tracking.angle_unit = form.angle_unit.value;
       const num = (name) => (form[name].value === '' ? undefined : Number(form[name].value));
       const put = (obj, key, v) => {
         if (v !== undefined) obj[key] = v;
@@ -243,8 +250,8 @@ async function viewSubmit(root) {
       put(weights, 'tracking', num('w_tracking'));
       put(weights, 'effort', num('w_effort'));
       put(weights, 'acl', num('w_acl'));
-      if (Object.keys(weights).length) inputs.weights = weights;
-      if (num('nodes') !== undefined) inputs.grid = { nodes: num('nodes') };
+      if (skier && Object.keys(weights).length) inputs.weights = weights;
+      if (skier && num('nodes') !== undefined) inputs.grid = { nodes: num('nodes') };
       const solver = {};
       put(solver, 'max_iter', num('max_iter'));
       put(solver, 'max_wall_s', num('max_wall_s'));
@@ -333,7 +340,7 @@ function jobHeader(st) {
       <div class="job-msg">${esc(st.message || '')}${st.iteration != null ? ` · ${esc(st.stage || '')} iteration ${st.iteration}, objective ${fmt(st.objective, 5)}, inf_pr ${typeof st.inf_pr === 'number' ? st.inf_pr.toExponential(1) : '–'}` : ''}</div>
       <div class="job-actions">
         ${TERMINAL.has(st.status) ? '' : '<button type="button" class="cancel">Cancel</button>'}
-        ${st.status === 'successful' ? ['json', 'csv', 'sto'].map((f) => `<button type="button" class="dl" data-format="${f}">Download ${f === 'sto' ? '.sto' : f.toUpperCase()}</button>`).join(' ') : ''}
+        ${st.status === 'successful' || (st.status === 'failed' && st.resultStatus) ? ['json', 'csv', 'sto'].map((f) => `<button type="button" class="dl" data-format="${f}">Download ${f === 'sto' ? '.sto' : f.toUpperCase()}</button>`).join(' ') : ''}
       </div>
     </div>`;
 }
