@@ -25,6 +25,7 @@ typedef struct lo_cli_command {
 } lo_cli_command;
 
 int lo_cmd_model(int argc, char **argv);  /* cmd_model.c: model describe | eval */
+int lo_cmd_study(int argc, char **argv);  /* cmd_study.c: the paper's study, solved locally */
 int lo_cmd_solve(int argc, char **argv);  /* cmd_solve.c: one job in this process */
 /* cmd_remote.c: the daemon client (--url/$LANDOPT_URL, --token/$LANDOPT_TOKEN) */
 int lo_cmd_submit(int argc, char **argv);  /* POST /processes/{id}/execution */

@@ -10,6 +10,8 @@
 
 static const lo_cli_command commands[] = {
     {"model", "inspect the skier model: `model describe`, `model eval STATE.json`", lo_cmd_model},
+    {"study", "the paper's study, solved here: baseline vs ACL-minimising landing, figures",
+     lo_cmd_study},
     {"solve", "solve a job here, no daemon: `solve JOB.json [-o OUT] [--format json|csv|sto]`",
      lo_cmd_solve},
     {"submit", "send a job to the daemon: `submit JOB.json`, `submit --reference`", lo_cmd_submit},

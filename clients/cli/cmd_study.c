@@ -1,0 +1,726 @@
+/*
+ * cmd_study.c: `landopt study`, the paper's study in one command, solved in this process.
+ *
+ * Heinrich et al. (2020) compare two landings of the same skier: the baseline (J1 tracking +
+ * J2 effort, eqs. 2-5) and the ACL-minimising landing (J1 + J2 + w J_acl, eqs. 9-10, w = 1),
+ * which starts from the baseline's solution and holds the baseline's initial posture. This
+ * command builds that job (process "study" of api/runner.h) on the bundled reference landing
+ * (data/reference_landing.csv with the noise levels of data/reference_landing_sigma.json as the
+ * sigma_i) or on the user's tracking data, solves it with lo_job_run, writes both results
+ * (JSON, CSV, OpenSim .sto), prints the paper's section-3 comparison next to the paper's own
+ * numbers, and draws the figures with scripts/plot_study.sh. With --sweep it then runs the
+ * paper's parameter study: a "sweep" job over the given weights, warm-started from the baseline
+ * and holding the baseline's initial posture, each weight starting from its neighbour; it
+ * writes the table of peak ACL force against w and its figure.
+ *
+ * Numbers printed: peaks are node values of the result series (knee_<r|l>/F_acl_bw,
+ * snow/total_normal_bw), "at peak ACL" is the node of the baseline's right-knee peak (the
+ * paper's instant), angles in the paper's reporting convention (angle/ series), moments in the
+ * paper's signs (moment/ series, N m/kg). Kinematic change between the two landings: RMSD over
+ * the nodes of each angle/ series. A muscle "changed" at the peak when its activation differs by
+ * more than MUSCLE_DELTA. The paper's values are printed for comparison only; nothing here is
+ * fitted to them.
+ */
+#include "cli.h"
+#include "lo_error.h"
+#include "model.h"
+#include "result.h"
+#include "runner.h"
+#include "tracking.h"
+
+#include <errno.h>
+#include <jansson.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#define MAX_SWEEP    32          /* weights in --sweep */
+#define FILE_MAX     (16L << 20) /* bytes of a tracking, sigma or model file */
+#define MUSCLE_DELTA 0.05        /* activation change that counts as "changed" [-] */
+#define PATH_MAX_LEN 1024
+
+/* Heinrich et al. 2020, section 3 (for the side-by-side table only). */
+static const double paper_acl_base[2] = {1.13, 0.32}, paper_acl_min[2] = {0.13, 0.12}; /* BW */
+static const double paper_peak_time_ms = 33, paper_grf_bw = 6.92;
+static const double paper_trunk_lean = 54.9;
+static const double paper_angles[2][3] = {{58.4, 40.1, 10.3}, {61.5, 47.3, 13.1}};   /* deg */
+static const double paper_moments[2][3] = {{0.90, 1.62, -0.85}, {0.61, 0.62, 0.51}}; /* N m/kg */
+
+typedef struct study_opts {
+    const char *tracking, *sigma, *model, *outdir, *job_out;
+    int nodes, max_iter, plots, quiet, nsweep;
+    double t0, t1, refine, tol, acl_weight, max_wall_s;
+    double sweep[MAX_SWEEP];
+} study_opts;
+
+static void usage(FILE *out)
+{
+    fprintf(out,
+            "usage: landopt study [options]\n"
+            "\n"
+            "Solves the paper's pair of landings in this process: the baseline (tracking +\n"
+            "effort) and the ACL-minimising landing (+ w J_acl, warm-started from the baseline,\n"
+            "holding its initial posture); prints the comparison with the paper's numbers,\n"
+            "writes both results and draws the figures.\n"
+            "\n"
+            "  --tracking FILE   tracking data (.csv, .mot or .json; api/FORMATS.md); default\n"
+            "                    the bundled reference landing (data/reference_landing.csv)\n"
+            "  --sigma FILE      JSON {\"<signal>\": sigma} (deg for angles, m for positions);\n"
+            "                    default data/reference_landing_sigma.json for the reference,\n"
+            "                    the job defaults for other data\n"
+            "  --model FILE      model file overriding the default skier (landopt model describe)\n"
+            "  --nodes N         collocation nodes (default: the job default, 60)\n"
+            "  --t0 T, --t1 T    first and last node time [s] (default -0.1, 0.27)\n"
+            "  --refine F        node density factor around touchdown (default 1: uniform)\n"
+            "  --tol X           IPOPT tolerance (default the job default, 1e-4)\n"
+            "  --max-iter N      IPOPT iterations per solve (default 3000)\n"
+            "  --max-wall S      wall-time limit per solve [s] (default 900)\n"
+            "  --acl-weight W    w of the ACL term in the minimising landing (default 1)\n"
+            "  --sweep W1,W2,..  also run the weight study over these w (e.g. 0,0.1,0.3,1,3,10)\n"
+            "  -o DIR            write study.json, baseline.{json,csv,sto},\n"
+            "                    minimize_acl.{json,csv,sto}, figures (fig*.png), and with\n"
+            "                    --sweep sweep.json and sweep.csv (default: ./study)\n"
+            "  --job FILE        also write the job document(s) that were run (FILE, and\n"
+            "                    FILE.sweep.json) for `landopt submit` or a batch system\n"
+            "  --no-plots        do not draw the figures\n"
+            "  -q, --quiet       no progress lines on stderr\n"
+            "\n"
+            "exit status: 0 both landings converged (and every sweep weight), 1 a solve failed\n"
+            "or did not converge, 2 usage, 3 invalid input, 7 internal or I/O error.\n");
+}
+
+/* ---------------------------------------------------------------- small helpers */
+
+static int parse_double(const char *s, double *out)
+{
+    char *end;
+    errno = 0;
+    double v = strtod(s, &end);
+    if (errno || end == s || *end || !isfinite(v)) return -1;
+    *out = v;
+    return 0;
+}
+
+static int parse_int(const char *s, int *out)
+{
+    char *end;
+    errno = 0;
+    long v = strtol(s, &end, 10);
+    if (errno || end == s || *end || v < 1 || v > 1000000) return -1;
+    *out = (int)v;
+    return 0;
+}
+
+static int parse_weights(const char *s, double *w, int *n)
+{
+    char buf[1024];
+    if (strlen(s) >= sizeof buf) return -1;
+    strcpy(buf, s);
+    *n = 0;
+    for (char *tok = strtok(buf, ","); tok; tok = strtok(NULL, ",")) {
+        if (*n >= MAX_SWEEP || parse_double(tok, &w[*n]) || w[*n] < 0) return -1;
+        (*n)++;
+    }
+    return *n > 0 ? 0 : -1;
+}
+
+/* Reads a whole file (at most FILE_MAX bytes) into a NUL-terminated malloc'd buffer. */
+static char *read_file(const char *path, size_t *len)
+{
+    FILE *f = fopen(path, "rb");
+    if (!f) return NULL;
+    char *buf = NULL;
+    size_t n = 0, cap = 0;
+    for (;;) {
+        if (n + 65536 + 1 > cap) {
+            cap = cap ? 2 * cap : 131072;
+            if (cap > (size_t)FILE_MAX + 65537) break;
+            char *nb = realloc(buf, cap);
+            if (!nb) break;
+            buf = nb;
+        }
+        size_t r = fread(buf + n, 1, 65536, f);
+        n += r;
+        if (r < 65536) {
+            if (ferror(f)) break;
+            fclose(f);
+            buf[n] = 0;
+            if (len) *len = n;
+            return buf;
+        }
+    }
+    fclose(f);
+    free(buf);
+    return NULL;
+}
+
+static int file_exists(const char *path)
+{
+    struct stat st;
+    return stat(path, &st) == 0 && S_ISREG(st.st_mode);
+}
+
+static const char *ext_of(const char *path)
+{
+    const char *d = strrchr(path, '.');
+    return d ? d + 1 : "";
+}
+
+static const json_t *series(const json_t *res, const char *name)
+{
+    return json_object_get(json_object_get(res, "series"), name);
+}
+
+static double at(const json_t *arr, int k)
+{
+    const json_t *v = json_array_get(arr, (size_t)k);
+    return v && json_is_number(v) ? json_number_value(v) : NAN;
+}
+
+/* Node index and value of the maximum of a series (-1 when absent). */
+static int peak_of(const json_t *arr, double *val)
+{
+    int best = -1;
+    double b = -INFINITY;
+    for (size_t k = 0; k < json_array_size(arr); k++) {
+        double v = at(arr, (int)k);
+        if (isfinite(v) && v > b) b = v, best = (int)k;
+    }
+    *val = best >= 0 ? b : NAN;
+    return best;
+}
+
+static double time_at(const json_t *res, int k)
+{
+    return k >= 0 ? at(json_object_get(res, "time"), k) : NAN;
+}
+
+static const char *status_of(const json_t *res)
+{
+    const char *s = json_string_value(json_object_get(res, "status"));
+    return s ? s : "?";
+}
+
+static int converged(const json_t *res)
+{
+    const char *s = status_of(res);
+    return !strcmp(s, "optimal") || !strcmp(s, "acceptable");
+}
+
+/* ---------------------------------------------------------------- progress */
+
+typedef struct progress_ctx {
+    int quiet;
+    char stage[64];
+} progress_ctx;
+
+static void on_progress(void *ctx, const lo_progress *p)
+{
+    progress_ctx *c = ctx;
+    if (c->quiet) return;
+    int new_stage = strcmp(c->stage, p->stage ? p->stage : "") != 0;
+    if (new_stage) snprintf(c->stage, sizeof c->stage, "%s", p->stage ? p->stage : "");
+    if (new_stage || p->iteration % 25 == 0)
+        fprintf(stderr, "[%s %d/%d] iter %4d  objective %.6g  inf_pr %.2e  inf_du %.2e  %.1f s\n",
+                c->stage, p->stage_index + 1, p->stage_count, p->iteration, p->objective, p->inf_pr,
+                p->inf_du, p->elapsed_s);
+}
+
+/* ---------------------------------------------------------------- the job */
+
+/* The inputs common to the study and the sweep job. New reference, or NULL with a message. */
+static json_t *build_inputs(const study_opts *o, lo_error *err)
+{
+    json_t *in = json_object();
+    json_t *tracking;
+    if (o->tracking) {
+        const char *ext = ext_of(o->tracking);
+        const char *fmt = !strcmp(ext, "csv")    ? "csv"
+                          : !strcmp(ext, "mot")  ? "mot"
+                          : !strcmp(ext, "json") ? "json"
+                                                 : NULL;
+        if (!fmt) {
+            json_decref(in);
+            lo_error_set(err, LO_EINVAL, "--tracking",
+                         "'%s': the file name must end in .csv, .mot or .json", o->tracking);
+            return NULL;
+        }
+        size_t len;
+        char *text = read_file(o->tracking, &len);
+        if (!text) {
+            json_decref(in);
+            lo_error_set(err, LO_EIO, "--tracking", "cannot read '%s' (or it exceeds %ld bytes)",
+                         o->tracking, FILE_MAX);
+            return NULL;
+        }
+        if (!strcmp(fmt, "json")) {
+            json_error_t je;
+            tracking = json_loadb(text, len, 0, &je);
+            if (!tracking) {
+                free(text);
+                json_decref(in);
+                lo_error_set(err, LO_EINVAL, "--tracking", "%s line %d: %s", o->tracking, je.line,
+                             je.text);
+                return NULL;
+            }
+        } else {
+            tracking = json_pack("{s:s,s:s%}", "format", fmt, "content", text, len);
+        }
+        free(text);
+    } else {
+        tracking = json_pack("{s:s}", "reference", "reference_landing");
+    }
+    json_object_set_new(in, "tracking", tracking);
+
+    char sigma_path[PATH_MAX_LEN];
+    const char *sp = o->sigma;
+    if (!sp && !o->tracking) {
+        snprintf(sigma_path, sizeof sigma_path, "%s/reference_landing_sigma.json",
+                 lo_tracking_data_dir());
+        if (file_exists(sigma_path)) sp = sigma_path;
+    }
+    if (sp) {
+        json_error_t je;
+        json_t *sg = json_load_file(sp, 0, &je);
+        if (!json_is_object(sg)) {
+            json_decref(sg);
+            json_decref(in);
+            lo_error_set(err, LO_EINVAL, "--sigma", "%s: not a JSON object of sigmas (%s)", sp,
+                         je.text);
+            return NULL;
+        }
+        json_object_set_new(in, "sigma", sg);
+    }
+    if (o->model) {
+        json_error_t je;
+        json_t *m = json_load_file(o->model, 0, &je);
+        if (!json_is_object(m)) {
+            json_decref(m);
+            json_decref(in);
+            lo_error_set(err, LO_EINVAL, "--model", "%s: not a JSON model file (%s)", o->model,
+                         je.text);
+            return NULL;
+        }
+        /* a model file may be the whole describe output's "model" member or that member alone */
+        json_t *inner = json_object_get(m, "model");
+        json_object_set(in, "model", inner ? inner : m);
+        json_decref(m);
+    }
+    json_t *grid = json_object();
+    if (o->nodes) json_object_set_new(grid, "nodes", json_integer(o->nodes));
+    if (isfinite(o->t0)) json_object_set_new(grid, "t0", json_real(o->t0));
+    if (isfinite(o->t1)) json_object_set_new(grid, "t1", json_real(o->t1));
+    if (isfinite(o->refine)) json_object_set_new(grid, "touchdown_refine", json_real(o->refine));
+    json_object_set_new(in, "grid", grid);
+    json_t *solver = json_object();
+    if (isfinite(o->tol)) json_object_set_new(solver, "tol", json_real(o->tol));
+    if (o->max_iter) json_object_set_new(solver, "max_iter", json_integer(o->max_iter));
+    if (isfinite(o->max_wall_s))
+        json_object_set_new(solver, "max_wall_s", json_real(o->max_wall_s));
+    json_object_set_new(in, "solver", solver);
+    if (isfinite(o->acl_weight))
+        json_object_set_new(in, "weights", json_pack("{s:f}", "acl", o->acl_weight));
+    return in;
+}
+
+/* Parses and runs one job document; *result receives the result. Returns a CLI exit code. */
+static int run_job(json_t *doc, progress_ctx *pc, json_t **result)
+{
+    lo_job_limits lim;
+    lo_job_limits_default(&lim);
+    lo_job *job = NULL;
+    lo_error err;
+    lo_error_clear(&err);
+    if (lo_job_parse(NULL, doc, &lim, &job, &err)) {
+        fprintf(stderr, "landopt study: invalid job: %s%s%s\n", err.pointer,
+                err.pointer[0] ? ": " : "", err.text);
+        return LO_EXIT_INVALID;
+    }
+    lo_run_hooks hooks = {pc, on_progress, NULL, NULL};
+    int rc = lo_job_run(job, &hooks, result, &err);
+    lo_job_destroy(job);
+    if (rc) {
+        fprintf(stderr, "landopt study: the job could not run: %s%s%s\n", err.pointer,
+                err.pointer[0] ? ": " : "", err.text);
+        return rc == LO_EINVAL ? LO_EXIT_INVALID : LO_EXIT_INTERNAL;
+    }
+    return LO_EXIT_OK;
+}
+
+/* ---------------------------------------------------------------- output */
+
+static int write_stage(const json_t *st, const char *dir, const char *name)
+{
+    static const char *const ext[3] = {"json", "csv", "sto"};
+    static const int fmt[3] = {LO_FMT_JSON, LO_FMT_CSV, LO_FMT_STO};
+    for (int i = 0; i < 3; i++) {
+        char path[PATH_MAX_LEN];
+        snprintf(path, sizeof path, "%s/%s.%s", dir, name, ext[i]);
+        lo_error err;
+        lo_error_clear(&err);
+        if (lo_result_write_file(st, fmt[i], path, &err)) {
+            fprintf(stderr, "landopt study: cannot write %s: %s\n", path, err.text);
+            return -1;
+        }
+    }
+    return 0;
+}
+
+static int write_json(const json_t *doc, const char *path)
+{
+    if (json_dump_file(doc, path, JSON_INDENT(1) | JSON_REAL_PRECISION(10))) {
+        fprintf(stderr, "landopt study: cannot write %s\n", path);
+        return -1;
+    }
+    return 0;
+}
+
+static void row3(const char *what, double a, double b, const char *paper)
+{
+    printf("  %-34s %10.3f %12.3f   %s\n", what, a, b, paper);
+}
+
+/* RMSD over the nodes between one series of two results on the same grid. */
+static double rmsd(const json_t *a, const json_t *b, const char *name)
+{
+    const json_t *x = series(a, name), *y = series(b, name);
+    size_t n = json_array_size(x);
+    if (!n || n != json_array_size(y)) return NAN;
+    double s = 0;
+    for (size_t k = 0; k < n; k++) {
+        double d = at(x, (int)k) - at(y, (int)k);
+        s += d * d;
+    }
+    return sqrt(s / (double)n);
+}
+
+static void print_comparison(const json_t *base, const json_t *mini)
+{
+    static const char *const side[2] = {"r", "l"};
+    static const char *const sidename[2] = {"right", "left"};
+    const json_t *res[2] = {base, mini};
+    double pk[2][2], tpk[2][2], grf[2], tgrf[2];
+    int kpk[2][2];
+    for (int s = 0; s < 2; s++) {
+        for (int sd = 0; sd < 2; sd++) {
+            char nm[64];
+            snprintf(nm, sizeof nm, "knee_%s/F_acl_bw", side[sd]);
+            kpk[s][sd] = peak_of(series(res[s], nm), &pk[s][sd]);
+            tpk[s][sd] = time_at(res[s], kpk[s][sd]) * 1000;
+        }
+        int kg = peak_of(series(res[s], "snow/total_normal_bw"), &grf[s]);
+        tgrf[s] = time_at(res[s], kg) * 1000;
+    }
+    char paper[96];
+    printf("\nHeinrich et al. 2020, section 3, on this landing          baseline  minimize_acl   "
+           "paper (baseline -> minimised)\n");
+    printf("  %-34s %10s %12s\n", "status", status_of(base), status_of(mini));
+    for (int sd = 0; sd < 2; sd++) {
+        char what[64];
+        snprintf(what, sizeof what, "peak ACL force, %s knee [BW]", sidename[sd]);
+        snprintf(paper, sizeof paper, "%.2f -> %.2f", paper_acl_base[sd], paper_acl_min[sd]);
+        row3(what, pk[0][sd], pk[1][sd], paper);
+        snprintf(what, sizeof what, "  time of that peak [ms]");
+        row3(what, tpk[0][sd], tpk[1][sd], sd == 0 ? "33" : "");
+    }
+    snprintf(paper, sizeof paper, "%.2f at %.0f ms (baseline)", paper_grf_bw, paper_peak_time_ms);
+    row3("peak normal GRF [BW]", grf[0], grf[1], paper);
+    row3("  time of that peak [ms]", tgrf[0], tgrf[1], "");
+
+    /* posture and moments at the baseline's right-knee peak (the paper's instant) */
+    int k = kpk[0][0];
+    if (k < 0) return;
+    printf("  at the baseline's peak right ACL force, t = %.1f ms:\n", time_at(base, k) * 1000);
+    double lean[2] = {at(series(base, "angle/trunk_lean_deg"), k),
+                      at(series(mini, "angle/trunk_lean_deg"), k)};
+    snprintf(paper, sizeof paper, "%.1f", paper_trunk_lean);
+    row3("  trunk lean to the vertical [deg]", lean[0], lean[1], paper);
+    static const char *const ang[3] = {"hip_flexion", "knee_flexion", "ankle_dorsiflexion"};
+    static const char *const jn[3] = {"hip", "knee", "ankle"};
+    for (int sd = 0; sd < 2; sd++)
+        for (int j = 0; j < 3; j++) {
+            char nm[64], what[64];
+            snprintf(nm, sizeof nm, "angle/%s_%s_deg", ang[j], side[sd]);
+            snprintf(what, sizeof what, "  %s %s [deg]", sidename[sd], ang[j]);
+            snprintf(paper, sizeof paper, "%.1f", paper_angles[sd][j]);
+            row3(what, at(series(base, nm), k), at(series(mini, nm), k), paper);
+        }
+    for (int sd = 0; sd < 2; sd++)
+        for (int j = 0; j < 3; j++) {
+            char nm[64], what[64];
+            snprintf(nm, sizeof nm, "moment/%s_%s_nm_per_kg", jn[j], side[sd]);
+            snprintf(what, sizeof what, "  %s %s moment [N m/kg]", sidename[sd], jn[j]);
+            snprintf(paper, sizeof paper, "%.2f", paper_moments[sd][j]);
+            row3(what, at(series(base, nm), k), at(series(mini, nm), k), paper);
+        }
+
+    /* tracking RMSD of each landing (the result summary), and the kinematic change */
+    const json_t *rd[2] = {json_object_get(json_object_get(base, "summary"), "rmsd_deg"),
+                           json_object_get(json_object_get(mini, "summary"), "rmsd_deg")};
+    double lo[2] = {INFINITY, INFINITY}, hi[2] = {-INFINITY, -INFINITY};
+    for (int s = 0; s < 2; s++) {
+        const char *key;
+        const json_t *v;
+        json_object_foreach((json_t *)rd[s], key, v)
+        {
+            double d = json_number_value(v);
+            if (d < lo[s]) lo[s] = d;
+            if (d > hi[s]) hi[s] = d;
+        }
+    }
+    printf("  %-34s %4.1f..%-5.1f %5.1f..%-6.1f   2.4..5.0 (baseline)\n",
+           "tracking RMSD, angles [deg]", lo[0], hi[0], lo[1], hi[1]);
+    static const char *const an[7] = {
+        "angle/trunk_lean_deg",           "angle/hip_flexion_r_deg", "angle/knee_flexion_r_deg",
+        "angle/ankle_dorsiflexion_r_deg", "angle/hip_flexion_l_deg", "angle/knee_flexion_l_deg",
+        "angle/ankle_dorsiflexion_l_deg"};
+    double mx = 0;
+    for (int j = 0; j < 7; j++) {
+        double d = rmsd(base, mini, an[j]);
+        if (d > mx) mx = d;
+    }
+    printf("  %-34s %23.2f   < 1\n", "kinematic change, max RMSD [deg]", mx);
+
+    /* muscles at the baseline's peak */
+    printf("  activations at t = %.1f ms that changed by more than %.2f:\n",
+           time_at(base, k) * 1000, MUSCLE_DELTA);
+    int any = 0;
+    for (int j = 0; j < LO_NMUS; j++) {
+        char nm[64];
+        snprintf(nm, sizeof nm, "a/%s", lo_muscle_name(j));
+        double a0 = at(series(base, nm), k), a1 = at(series(mini, nm), k);
+        if (isfinite(a0) && isfinite(a1) && fabs(a1 - a0) > MUSCLE_DELTA) {
+            printf("    %-22s %.3f -> %.3f (%s)\n", lo_muscle_name(j), a0, a1,
+                   a1 > a0 ? "higher" : "lower");
+            any = 1;
+        }
+    }
+    if (!any) printf("    none\n");
+    printf("  paper: right hamstrings and soleus higher, vasti lower (peak delayed); iliopsoas\n"
+           "  higher before contact; left vasti, hamstrings, soleus and iliopsoas higher.\n");
+}
+
+/* Runs scripts/plot_study.sh (next to the data directory) on two CSVs; failures only warn. */
+static void draw(const char *dir, const char *a, const char *b, const char *sweep_csv, int quiet)
+{
+    char script[PATH_MAX_LEN];
+    const char *env = getenv("LANDOPT_PLOT_SCRIPT");
+    if (env)
+        snprintf(script, sizeof script, "%s", env);
+    else
+        snprintf(script, sizeof script, "%s/../scripts/plot_study.sh", lo_tracking_data_dir());
+    if (!file_exists(script)) {
+        fprintf(stderr, "landopt study: no figures: %s not found (set LANDOPT_PLOT_SCRIPT)\n",
+                script);
+        return;
+    }
+    char pa[PATH_MAX_LEN], pb[PATH_MAX_LEN];
+    snprintf(pa, sizeof pa, "%s/%s", dir, a);
+    snprintf(pb, sizeof pb, "%s/%s", dir, b);
+    pid_t pid = fork();
+    if (pid == 0) {
+        /* the script lists the files it wrote on stdout: keep the table clean */
+        if (!freopen("/dev/null", "w", stdout)) _exit(127);
+        if (sweep_csv)
+            execlp("bash", "bash", script, "--sweep", sweep_csv, pa, pb, dir, (char *)NULL);
+        else
+            execlp("bash", "bash", script, pa, pb, dir, (char *)NULL);
+        _exit(127);
+    }
+    int status = 0;
+    if (pid < 0 || waitpid(pid, &status, 0) < 0 || !WIFEXITED(status) || WEXITSTATUS(status)) {
+        fprintf(stderr, "landopt study: drawing the figures failed (%s)\n", script);
+        return;
+    }
+    if (!quiet) fprintf(stderr, "figures: %s/fig*.png\n", dir);
+}
+
+/* The sweep: one job over the weights, warm-started from the baseline, holding its posture. */
+static int run_sweep(const study_opts *o, const json_t *base, progress_ctx *pc, int *all_ok)
+{
+    lo_error err;
+    lo_error_clear(&err);
+    json_t *in = build_inputs(o, &err);
+    if (!in) {
+        fprintf(stderr, "landopt study: %s: %s\n", err.pointer, err.text);
+        return LO_EXIT_INVALID;
+    }
+    json_t *w = json_array();
+    for (int i = 0; i < o->nsweep; i++)
+        json_array_append_new(w, json_real(o->sweep[i]));
+    json_object_set_new(in, "sweep", json_pack("{s:o}", "weights", w));
+    json_object_set_new(in, "warm_start", json_pack("{s:O}", "result", base));
+    /* the baseline's first-node posture (25 coordinates) for every weight */
+    json_t *q = json_array();
+    for (int i = 0; i < LO_NQ; i++) {
+        char nm[64];
+        snprintf(nm, sizeof nm, "q/%s", lo_coord_name(i));
+        json_array_append_new(q, json_real(at(series(base, nm), 0)));
+    }
+    json_object_set_new(in, "constraints", json_pack("{s:{s:o}}", "initial_posture", "q", q));
+    json_t *doc = json_pack("{s:s,s:o}", "process", "sweep", "inputs", in);
+    if (o->job_out) {
+        char path[PATH_MAX_LEN];
+        snprintf(path, sizeof path, "%s.sweep.json", o->job_out);
+        write_json(doc, path);
+    }
+    json_t *res = NULL;
+    int rc = run_job(doc, pc, &res);
+    json_decref(doc);
+    if (rc) return rc;
+
+    char path[PATH_MAX_LEN];
+    snprintf(path, sizeof path, "%s/sweep.json", o->outdir);
+    if (write_json(res, path)) rc = LO_EXIT_INTERNAL;
+    snprintf(path, sizeof path, "%s/sweep.csv", o->outdir);
+    FILE *f = fopen(path, "w");
+    if (!f) {
+        fprintf(stderr, "landopt study: cannot write %s\n", path);
+        json_decref(res);
+        return LO_EXIT_INTERNAL;
+    }
+    fprintf(f, "w,peak_acl_r_bw,peak_acl_l_bw,peak_grf_bw,status,iterations\n");
+    printf("\nweight study (each w warm-started from its neighbour, baseline posture held)\n");
+    printf("  %8s %14s %14s %12s %14s %6s\n", "w", "peak ACL R", "peak ACL L", "peak GRF", "status",
+           "iter");
+    const json_t *stages = json_object_get(res, "stages");
+    for (size_t i = 0; i < json_array_size(stages); i++) {
+        const json_t *st = json_array_get(stages, i);
+        double wv = json_number_value(json_object_get(st, "weight")), pr, pl, pg;
+        peak_of(series(st, "knee_r/F_acl_bw"), &pr);
+        peak_of(series(st, "knee_l/F_acl_bw"), &pl);
+        peak_of(series(st, "snow/total_normal_bw"), &pg);
+        long it =
+            (long)json_integer_value(json_object_get(json_object_get(st, "solver"), "iterations"));
+        fprintf(f, "%g,%.6g,%.6g,%.6g,%s,%ld\n", wv, pr, pl, pg, status_of(st), it);
+        printf("  %8g %11.3f BW %11.3f BW %9.2f BW %14s %6ld\n", wv, pr, pl, pg, status_of(st), it);
+        if (!converged(st)) *all_ok = 0;
+    }
+    if ((int)json_array_size(stages) < o->nsweep) {
+        printf("  (stopped after %zu of %d weights: a stage did not converge)\n",
+               json_array_size(stages), o->nsweep);
+        *all_ok = 0;
+    }
+    printf("  paper: for w > 1 the ACL forces did not decrease further\n");
+    fclose(f);
+    json_decref(res);
+    return rc;
+}
+
+int lo_cmd_study(int argc, char **argv)
+{
+    study_opts o = {0};
+    o.t0 = o.t1 = o.refine = o.tol = o.acl_weight = o.max_wall_s = NAN;
+    o.plots = 1;
+    o.outdir = "study";
+    for (int i = 1; i < argc; i++) {
+        const char *a = argv[i];
+        const char *v = i + 1 < argc ? argv[i + 1] : NULL;
+        int bad = 0, used = 1;
+        if (!strcmp(a, "-h") || !strcmp(a, "--help")) {
+            usage(stdout);
+            return LO_EXIT_OK;
+        } else if (!strcmp(a, "--no-plots"))
+            o.plots = 0, used = 0;
+        else if (!strcmp(a, "-q") || !strcmp(a, "--quiet"))
+            o.quiet = 1, used = 0;
+        else if (!v)
+            bad = 1;
+        else if (!strcmp(a, "--tracking"))
+            o.tracking = v;
+        else if (!strcmp(a, "--sigma"))
+            o.sigma = v;
+        else if (!strcmp(a, "--model"))
+            o.model = v;
+        else if (!strcmp(a, "-o"))
+            o.outdir = v;
+        else if (!strcmp(a, "--job"))
+            o.job_out = v;
+        else if (!strcmp(a, "--nodes"))
+            bad = parse_int(v, &o.nodes);
+        else if (!strcmp(a, "--max-iter"))
+            bad = parse_int(v, &o.max_iter);
+        else if (!strcmp(a, "--t0"))
+            bad = parse_double(v, &o.t0);
+        else if (!strcmp(a, "--t1"))
+            bad = parse_double(v, &o.t1);
+        else if (!strcmp(a, "--refine"))
+            bad = parse_double(v, &o.refine);
+        else if (!strcmp(a, "--tol"))
+            bad = parse_double(v, &o.tol);
+        else if (!strcmp(a, "--max-wall"))
+            bad = parse_double(v, &o.max_wall_s);
+        else if (!strcmp(a, "--acl-weight"))
+            bad = parse_double(v, &o.acl_weight);
+        else if (!strcmp(a, "--sweep"))
+            bad = parse_weights(v, o.sweep, &o.nsweep);
+        else {
+            fprintf(stderr, "landopt study: unknown option '%s' (landopt study --help)\n", a);
+            return LO_EXIT_USAGE;
+        }
+        if (bad) {
+            fprintf(stderr,
+                    "landopt study: option '%s' needs a valid value (landopt study "
+                    "--help)\n",
+                    a);
+            return LO_EXIT_USAGE;
+        }
+        i += used;
+    }
+
+    lo_error err;
+    lo_error_clear(&err);
+    json_t *in = build_inputs(&o, &err);
+    if (!in) {
+        fprintf(stderr, "landopt study: %s: %s\n", err.pointer, err.text);
+        return LO_EXIT_INVALID;
+    }
+    json_t *doc = json_pack("{s:s,s:o}", "process", "study", "inputs", in);
+    if (mkdir(o.outdir, 0777) && errno != EEXIST) {
+        fprintf(stderr, "landopt study: cannot create %s: %s\n", o.outdir, strerror(errno));
+        json_decref(doc);
+        return LO_EXIT_INTERNAL;
+    }
+    if (o.job_out && write_json(doc, o.job_out)) {
+        json_decref(doc);
+        return LO_EXIT_INTERNAL;
+    }
+    progress_ctx pc = {o.quiet, ""};
+    json_t *res = NULL;
+    int rc = run_job(doc, &pc, &res);
+    json_decref(doc);
+    if (rc) return rc;
+
+    const json_t *stages = json_object_get(res, "stages");
+    const json_t *base = json_array_get(stages, 0), *mini = json_array_get(stages, 1);
+    char path[PATH_MAX_LEN];
+    snprintf(path, sizeof path, "%s/study.json", o.outdir);
+    int io = write_json(res, path);
+    if (base) io |= write_stage(base, o.outdir, "baseline");
+    if (mini) io |= write_stage(mini, o.outdir, "minimize_acl");
+    int all_ok = base && mini && converged(base) && converged(mini);
+    if (base && mini) {
+        print_comparison(base, mini);
+    } else {
+        printf("study stopped: baseline %s%s\n", base ? status_of(base) : "missing",
+               base ? "; the ACL-minimising landing was not run" : "");
+    }
+    if (!o.quiet) fprintf(stderr, "results: %s/{study.json,baseline.*,minimize_acl.*}\n", o.outdir);
+
+    int src = 0;
+    if (base && converged(base) && o.nsweep > 0) src = run_sweep(&o, base, &pc, &all_ok);
+    if (o.plots && base && mini) {
+        char sw[PATH_MAX_LEN];
+        snprintf(sw, sizeof sw, "%s/sweep.csv", o.outdir);
+        draw(o.outdir, "baseline.csv", "minimize_acl.csv",
+             o.nsweep > 0 && file_exists(sw) ? sw : NULL, o.quiet);
+    }
+    json_decref(res);
+    if (io) return LO_EXIT_INTERNAL;
+    if (src) return src;
+    return all_ok ? LO_EXIT_OK : LO_EXIT_FAILED;
+}
