@@ -30,6 +30,7 @@
 #include <string.h>
 
 #include "model_json.h"
+#include "result.h"
 #include "ocp.h"
 
 #define LO_PI 3.14159265358979323846
@@ -436,6 +437,10 @@ static int parse_source(const json_t *v, const char *pointer, int allow_q, int a
             return lo_error_set(err, LO_EINVAL, p,
                                 "must be a landopt result document (with \"time\" and "
                                 "\"series\", or \"stages\")");
+        lo_result_traj tr;
+        int rc = lo_result_read_trajectory(r, p, &tr, err);
+        lo_result_traj_cleanup(&tr);
+        if (rc) return rc;
         *result = json_deep_copy(r);
         *kind = LO_SRC_RESULT;
         return 0;

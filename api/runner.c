@@ -319,9 +319,15 @@ static int resolve(const lo_run_hooks *hooks, const lo_job *job, int kind, const
                                 "failed)",
                                 id);
     }
-    int rc = lo_result_read_trajectory(doc, pointer, out, err);
+    lo_error e;
+    lo_error_clear(&e);
+    int rc = lo_result_read_trajectory(doc, pointer, out, &e);
     json_decref(doc);
-    return rc;
+    if (rc && kind == LO_SRC_JOB)
+        return lo_error_set(err, rc, pointer, "the result of job '%s' cannot start this job: %s",
+                            id, e.text);
+    if (rc) return lo_error_set(err, rc, e.pointer, "%s", e.text);
+    return 0;
 }
 
 static int setup_skier(skier_run *s, const lo_job *job, lo_error *err)
@@ -697,7 +703,10 @@ int lo_job_run(const lo_job *job, const lo_run_hooks *hooks, json_t **result, lo
     double posture[LO_NQ];
     int have_posture = 0;
     if (!rc && job->warm_kind != LO_SRC_NONE)
-        rc = resolve(hooks, job, job->warm_kind, job->warm_job, "/inputs/warm_start", &warm, err);
+        rc = resolve(hooks, job, job->warm_kind, job->warm_job,
+                     job->warm_kind == LO_SRC_RESULT ? "/inputs/warm_start/result"
+                                                     : "/inputs/warm_start/job",
+                     &warm, err);
     if (!rc) {
         if (warm.n)
             guess_from_traj(&s, &warm);

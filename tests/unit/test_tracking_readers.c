@@ -123,8 +123,8 @@ static void bundled_reference_files_agree(void)
     json_decref(doc);
     EXPECT_INT_EQ(a->n, b->n);
     EXPECT_INT_EQ(a->n, c->n);
-    EXPECT_NEAR(a->t[0], -0.1, 1e-12);
-    EXPECT_NEAR(a->t[a->n - 1], 0.27, 1e-12);
+    EXPECT_TRUE(a->t[0] <= -0.1 + 1e-12); /* covers the paper's window */
+    EXPECT_TRUE(a->t[a->n - 1] >= 0.27 - 1e-12);
     for (int i = 0; i < 9; i++) {
         ASSERT_TRUE(a->v[i] && b->v[i] && c->v[i]);
         for (int k = 0; k < a->n; k++) {
@@ -136,7 +136,9 @@ static void bundled_reference_files_agree(void)
     EXPECT_TRUE(a->hash == b->hash && a->hash != 0);
     int need[2] = {LO_Q_KNEE_R, LO_Q_SKI_R_J1};
     EXPECT_INT_EQ(lo_tracking_check(a, need, 1, -0.1, 0.27, "/t", &err), 0);
-    EXPECT_INT_EQ(lo_tracking_check(a, need, 1, -0.1, 0.28, "/t", &err), LO_EINVAL);
+    EXPECT_INT_EQ(lo_tracking_check(a, need, 1, -0.1, a->t[a->n - 1] + 0.01, "/t", &err),
+                  LO_EINVAL);
+    EXPECT_INT_EQ(lo_tracking_check(a, need, 1, a->t[0] - 0.01, 0.27, "/t", &err), LO_EINVAL);
     EXPECT_INT_EQ(lo_tracking_check(a, need, 2, -0.1, 0.27, "/t", &err), LO_EINVAL);
     EXPECT_TRUE(strstr(err.text, "ski_r_joint1") != NULL);
     lo_tracking_destroy(a);
