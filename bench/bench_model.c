@@ -2,7 +2,8 @@
  * bench_model.c: cost of one evaluation of the skier model at a landing state (skis in the
  * snow, muscles active): the residual alone, the residual with all three exact sparse Jacobians,
  * and the same Jacobians by central differences (2 x (82 + 82 + 16) residual evaluations,
- * scattered into the pattern order). Prints microseconds per call and the speed-up.
+ * scattered into the pattern order). Prints CPU microseconds per call (thread CPU time, so a
+ * busy machine does not inflate the figures) and the speed-up.
  *
  * Run: build/bench/bench_model [seconds per measurement, default 1]
  */
@@ -14,10 +15,11 @@
 #include <string.h>
 #include <time.h>
 
+/* CPU time of this thread: the machine may be shared, and wall time would count the waits */
 static double now(void)
 {
     struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
+    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
     return ts.tv_sec + 1e-9 * ts.tv_nsec;
 }
 
@@ -115,7 +117,7 @@ int main(int argc, char **argv)
     }
     printf("skier model, %d states, nnz df/dx %d, df/dxdot %d, df/du %d\n", LO_NX, px->nnz, pd->nnz,
            pu->nnz);
-    printf("residual only:                       %8.2f us/call\n", 1e6 * t_res);
+    printf("residual only:                       %8.2f us/call (CPU)\n", 1e6 * t_res);
     printf("residual + exact Jacobians:          %8.2f us/call\n", 1e6 * t_jac);
     printf("residual + central differences:      %8.2f us/call\n", 1e6 * t_fd);
     printf("speed-up of exact over differences:  %8.1f x\n", t_fd / t_jac);
