@@ -1,8 +1,9 @@
 /*
  * model.c: the 25-DOF skier of Heinrich et al. (2020) assembled as f(x, xdot, u) = 0 (82 rows,
  * model.h) with exact sparse Jacobians: the multibody tree (multibody.c), the snow under every
- * ski segment (snow.c), the passive moments (passive.c: hip and knee range limits, ankle range
- * boot's ankle moment, ski bending springs) and the 16 Hill muscles (muscle.c).
+ * ski segment (snow.c), the passive moments (passive.c: hip and knee range limits, the boot's
+ * ankle moment, which is the ankle's only passive restraint, ski bending springs) and the 16 Hill
+ * muscles (muscle.c).
  *
  *   rows  0..24  qdot - dq/dt                                       [m/s, rad/s]
  *   rows 25..49  MB_k(q, qdot, qddot, snow) - tau_k                 [N, N m]
@@ -15,7 +16,10 @@
  * The three sparsity patterns are built once in lo_model_create from structure alone (tree
  * ancestry via lo_mb_row_depends, muscle-joint incidence from nonzero moment arms), together
  * with index maps from (row, col) to value slot; lo_model_eval zeroes the value arrays and
- * accumulates into the slots, never allocating.
+ * accumulates into the slots, never allocating. Entries are structural: a contact entry is kept
+ * even when the point is in the air and its value is (nearly) zero, so the pattern is the same
+ * at every state. A union pattern of df/dx and df/dxdot, for the Newton matrix of implicit
+ * integration (simulate.c), is built at the same time.
  *
  * The foot body is a composite of the (scaled) foot segment, the boot, the binding/plate and
  * the middle ski segment (lo_model_foot_body_geom), which is centred at (ski.center_x,
@@ -49,7 +53,6 @@ static const char *const muscle_names[LO_NMUS] = {
     "iliopsoas_l", "glutei_l",        "hamstrings_l", "rectus_femoris_l",
     "vasti_l",     "gastrocnemius_l", "soleus_l",     "tibialis_anterior_l"};
 
-#define LO_Q_(n) "q/" n, "qdot/" n
 static const char *const state_names[LO_NX] = {"q/trunk_tx",         "q/trunk_ty",
                                                "q/trunk_tilt",       "q/hip_flexion_r",
                                                "q/knee_angle_r",     "q/ankle_angle_r",
@@ -91,7 +94,6 @@ static const char *const state_names[LO_NX] = {"q/trunk_tx",         "q/trunk_ty
                                                "lce/hamstrings_l",   "lce/rectus_femoris_l",
                                                "lce/vasti_l",        "lce/gastrocnemius_l",
                                                "lce/soleus_l",       "lce/tibialis_anterior_l"};
-#undef LO_Q_
 
 static const char *const body_names[LO_NBODY] = {
     "trunk",      "thigh_r",    "shank_r",    "foot_r",     "thigh_l",    "shank_l",
