@@ -15,7 +15,9 @@
  *   objective J1 (eq. 4) over the tracked signals, J2 (eq. 5) over the 16 activations, w J_acl
  *             (eqs. 9-10, lo_knee_acl_cost over [tc, tc + window]), and a small regularisation
  *             of excitation changes between nodes (weights.regularization);
- *   guess     q from the data's spline, qdot its derivative, activations 0.05 and fibre lengths
+ *   guess     q and qdot from the data smoothed by Gaussian-weighted local linear regression
+ *             (10 ms kernel: measured data are noisy, and an interpolating spline's derivative
+ *             amplifies the noise), activations 0.05 and fibre lengths
  *             of static equilibrium (lo_model_equilibrium_state), excitations 0.05; or a warm
  *             start: a result's series interpolated linearly onto this grid.
  * A study solves w = 0 and then w = weights.acl, the second warm-started from the first and
@@ -52,7 +54,10 @@
 #define LO_A_GUESS         0.05 /* activation and excitation of the data guess [-] */
 #define LO_LCE_MIN         0.2  /* fibre length bounds [Lceopt] */
 #define LO_LCE_MAX         2.5
-#define LO_VERIFY_SUBSTEPS 4 /* forward-simulation steps per collocation interval */
+#define LO_VERIFY_SUBSTEPS 4
+#define LO_GUESS_SMOOTH_S                                                                          \
+    0.01 /* kernel width of the data smoothing for the guess [s] */ /* forward-simulation steps    \
+                                                                       per collocation interval */
 
 static int apply_overrides(const json_t *overrides, const char *pointer, lo_model_params *p,
                            lo_error *err)
@@ -284,7 +289,7 @@ static int guess_from_data(skier_run *s, lo_error *err)
         double q[LO_NQ], qd[LO_NQ];
         for (int i = 0; i < LO_NQ; i++) {
             q[i] = qd[i] = 0.0;
-            lo_tracking_eval(tr, i, s->t[k], &q[i], &qd[i]);
+            lo_tracking_smooth_eval(tr, i, s->t[k], LO_GUESS_SMOOTH_S, &q[i], &qd[i]);
         }
         int rc = lo_model_equilibrium_state(s->model, q, qd, NULL, LO_A_GUESS,
                                             s->gx + (size_t)k * LO_NX);

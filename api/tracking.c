@@ -177,6 +177,29 @@ int lo_tracking_eval(const lo_tracking *tr, int i, double t, double *value, doub
     return 0;
 }
 
+int lo_tracking_smooth_eval(const lo_tracking *tr, int i, double t, double width_s, double *value,
+                            double *deriv)
+{
+    if (i < 0 || i >= LO_NQ || !tr->v[i]) return LO_ENOTFOUND;
+    double sw = 0, st = 0, stt = 0, sy = 0, sty = 0;
+    for (int k = 0; k < tr->n; k++) {
+        double d = tr->t[k] - t;
+        if (fabs(d) > 4.0 * width_s) continue;
+        double w = exp(-0.5 * (d / width_s) * (d / width_s));
+        sw += w;
+        st += w * d;
+        stt += w * d * d;
+        sy += w * tr->v[i][k];
+        sty += w * d * tr->v[i][k];
+    }
+    double det = sw * stt - st * st;
+    if (sw <= 0 || !(det > 1e-12 * sw * stt)) /* too few samples nearby: the spline */
+        return lo_tracking_eval(tr, i, t, value, deriv);
+    if (value) *value = (stt * sy - st * sty) / det;
+    if (deriv) *deriv = (sw * sty - st * sy) / det;
+    return 0;
+}
+
 int lo_tracking_check(const lo_tracking *tr, const int *need, int nneed, double t0, double t1,
                       const char *pointer, lo_error *err)
 {

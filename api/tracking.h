@@ -32,19 +32,19 @@
 #include "lo_error.h"
 #include "model.h"
 
-#define LO_TRACKING_MIN_SAMPLES 4  /* a cubic spline and a derivative need a few */
+#define LO_TRACKING_MIN_SAMPLES 4   /* a cubic spline and a derivative need a few */
 #define LO_TRACKING_MAX_COLUMNS 256 /* columns of a CSV or .mot file */
 
 enum lo_interp { LO_INTERP_CUBIC = 0, LO_INTERP_LINEAR = 1 };
 
 typedef struct lo_tracking {
-    int n;              /* samples */
-    double *t;          /* [n] sample times [s], strictly increasing */
-    double *v[LO_NQ];   /* [n] signal of coordinate i in SI (m or rad), NULL when absent */
-    double *m2[LO_NQ];  /* [n] spline second derivatives [unit/s^2] (cubic only) */
-    int interp;         /* enum lo_interp */
-    char origin[80];    /* "reference:reference_landing", "csv", "mot", "json", "arrays" */
-    uint64_t hash;      /* FNV-1a of the times and values, for provenance */
+    int n;             /* samples */
+    double *t;         /* [n] sample times [s], strictly increasing */
+    double *v[LO_NQ];  /* [n] signal of coordinate i in SI (m or rad), NULL when absent */
+    double *m2[LO_NQ]; /* [n] spline second derivatives [unit/s^2] (cubic only) */
+    int interp;        /* enum lo_interp */
+    char origin[80];   /* "reference:reference_landing", "csv", "mot", "json", "arrays" */
+    uint64_t hash;     /* FNV-1a of the times and values, for provenance */
 } lo_tracking;
 
 /* Reads the tracking member of a job. tracking is borrowed; pointer is its JSON pointer in the
@@ -71,6 +71,14 @@ int lo_tracking_check(const lo_tracking *tr, const int *need, int nneed, double 
 /* Value and time derivative of coordinate i at time t (t inside the data's range; outside, the
  * end value is held with zero slope). Returns 0, LO_ENOTFOUND when the signal is absent. */
 int lo_tracking_eval(const lo_tracking *tr, int i, double t, double *value, double *deriv);
+
+/* A smoothed value and derivative of coordinate i at time t: Gaussian-weighted local linear
+ * regression over the samples (kernel standard deviation width_s [s], samples within 4 widths),
+ * the intercept being the value and the slope the derivative. Measured data carry noise that an
+ * interpolating spline passes on, amplified, to its derivative; this is for initial guesses.
+ * Returns 0, LO_ENOTFOUND when the signal is absent. Never allocates. */
+int lo_tracking_smooth_eval(const lo_tracking *tr, int i, double t, double width_s, double *value,
+                            double *deriv);
 
 /* The data directory of reference files: $LANDOPT_DATA_DIR, else the source tree's data/.
  * Static string. */
