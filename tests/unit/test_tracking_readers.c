@@ -191,6 +191,43 @@ static void resampling_is_accurate(void)
     json_decref(doc);
 }
 
+/* Noisy straight line at 200 Hz: the smoothed derivative is close to the slope, the spline's is
+ * not (that is why the initial guess uses the smoothed one). */
+static void smoothing_tames_noisy_derivatives(void)
+{
+    enum { N = 75 };
+    json_t *t = json_array(), *y = json_array();
+    unsigned seed = 12345;
+    for (int k = 0; k < N; k++) {
+        double tk = -0.1 + 0.005 * k;
+        seed = seed * 1103515245u + 12345u;
+        double noise = 0.05 * (((seed >> 8) & 0xffff) / 65535.0 - 0.5) * 2.0;
+        json_array_append_new(t, json_real(tk));
+        json_array_append_new(y, json_real(1.0 + 3.0 * tk + noise));
+    }
+    json_t *doc = json_pack("{s:o,s:{s:o}}", "time", t, "signals", "trunk_ty", y);
+    lo_tracking *tr = NULL;
+    lo_error err;
+    ASSERT_INT_EQ(lo_tracking_from_json(doc, "/t", 1000, 1000, &tr, &err), 0);
+    double worst_s = 0, worst_d = 0, worst_v = 0;
+    for (double x = -0.1; x <= 0.27; x += 0.0031) {
+        double v, d, v2, d2;
+        ASSERT_INT_EQ(lo_tracking_smooth_eval(tr, LO_Q_TRUNK_TY, x, 0.01, &v, &d), 0);
+        lo_tracking_eval(tr, LO_Q_TRUNK_TY, x, &v2, &d2);
+        worst_s = fmax(worst_s, fabs(d - 3.0));
+        worst_d = fmax(worst_d, fabs(d2 - 3.0));
+        worst_v = fmax(worst_v, fabs(v - 1.0 - 3.0 * x));
+    }
+    fprintf(stderr, "noisy line: smoothed slope error %.3g, spline slope error %.3g\n", worst_s,
+            worst_d);
+    EXPECT_TRUE(worst_v < 0.03);
+    EXPECT_TRUE(worst_s < 3.0); /* noise 0.03 rms: slope noise ~1.4 with a 10 ms kernel */
+    EXPECT_TRUE(worst_d > 3 * worst_s);
+    EXPECT_INT_EQ(lo_tracking_smooth_eval(tr, LO_Q_KNEE_R, 0, 0.01, NULL, NULL), LO_ENOTFOUND);
+    lo_tracking_destroy(tr);
+    json_decref(doc);
+}
+
 int main(void)
 {
     TEST_RUN(csv_reads_units_row_and_converts_degrees);
@@ -198,5 +235,6 @@ int main(void)
     TEST_RUN(mot_maps_opensim_names_and_degrees);
     TEST_RUN(bundled_reference_files_agree);
     TEST_RUN(resampling_is_accurate);
+    TEST_RUN(smoothing_tames_noisy_derivatives);
     return TEST_DONE();
 }
