@@ -9,10 +9,19 @@
  *      tracking a crouched posture (eq. 4) + effort (eq. 5, w = 10) + xdot regularisation
  *      (weight 1e-3), initial hip fixed (eq. 3c); as in tests/unit/test_ocp_skier.c.
  *
- * For each: status, iterations, wall time, time inside our evaluations, the rest (IPOPT + MUMPS,
- * and for finite differences IPOPT's perturbation loop, which calls our constraint evaluation),
- * time per iteration per node, and the speed-up exact vs finite differences (whole solve and
- * per iteration, since the two can take different iteration counts).
+ * For each: status, iterations, wall and CPU time of the solve (on a shared machine wall time
+ * includes waiting for a core, so the ratios use CPU time), time inside our evaluations (for
+ * finite differences this includes IPOPT's perturbation loop, which calls our constraint
+ * evaluation once per variable group), CPU time per iteration and per iteration per node, and
+ * the speed-up exact vs finite differences (whole solve and per iteration, since the two can
+ * take different iteration counts).
+ *
+ * Observed with Debian's 3.11.9: its finite-difference Jacobian (one-sided, relative step
+ * findiff_perturbation 1e-7, one constraint evaluation per free variable) makes the solves
+ * erratic: on the bounded pendulum and on the skier it does not converge within the iteration
+ * limit, and even on the 5-node double integrator (linear constraints) it needs 40-2400
+ * iterations depending on the control bounds, against 7 with the exact Jacobian. So the
+ * per-iteration ratio is the clean cost figure, and the whole-solve ratio a lower bound.
  *
  * Usage: bench_ipopt_fd [pendulum_nodes] [skier_max_iter]     (defaults 101, 1000)
  */
@@ -32,18 +41,23 @@
 static void report(const char *what, int nodes, const lo_ocp_result *r)
 {
     int it = r->iterations > 0 ? r->iterations : 1;
-    printf("  %-18s %-13s %5d iter  wall %8.3f s  eval %7.3f s  rest %8.3f s  "
-           "%7.3f ms/iter  %6.3f ms/iter/node  max viol %.1e  J %.6g\n",
-           what, lo_ocp_status_name(r->status), r->iterations, r->wall_s, r->eval_s, r->solver_s,
-           1e3 * r->wall_s / it, 1e3 * r->wall_s / it / nodes, r->max_violation, r->objective);
+    printf("  %-18s %-13s %5d iter  wall %8.3f s  cpu %8.3f s  eval %7.3f s  "
+           "cpu %7.3f ms/iter  %6.3f ms/iter/node  max viol %.1e  J %.6g\n",
+           what, lo_ocp_status_name(r->status), r->iterations, r->wall_s, r->cpu_s, r->eval_s,
+           1e3 * r->cpu_s / it, 1e3 * r->cpu_s / it / nodes, r->max_violation, r->objective);
 }
 
 static void compare(const char *name, int nodes, const lo_ocp_result *ex, const lo_ocp_result *fd)
 {
-    double pe = ex->wall_s / (ex->iterations > 0 ? ex->iterations : 1);
-    double pf = fd->wall_s / (fd->iterations > 0 ? fd->iterations : 1);
-    printf("  => %s: exact Jacobian is %.2fx faster for the whole solve, %.2fx per iteration\n\n",
-           name, fd->wall_s / ex->wall_s, pf / pe);
+    double pe = ex->cpu_s / (ex->iterations > 0 ? ex->iterations : 1);
+    double pf = fd->cpu_s / (fd->iterations > 0 ? fd->iterations : 1);
+    printf("  => %s: exact Jacobian is %.2fx faster for the whole solve (CPU time; %.2fx in wall "
+           "time), %.2fx per iteration%s\n\n",
+           name, fd->cpu_s / ex->cpu_s, fd->wall_s / ex->wall_s, pf / pe,
+           fd->status > LO_OCP_ACCEPTABLE && ex->status <= LO_OCP_ACCEPTABLE
+               ? "; finite differences did not converge, so the whole-solve figure is a lower "
+                 "bound"
+               : "");
 }
 
 static int run_pair(lo_ocp *o, int nodes, const lo_solver_options *base, const lo_ocp_guess *g,

@@ -198,6 +198,13 @@ static double now_s(void)
     return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
 }
 
+static double cpu_now_s(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
 static Bool ok(solve_ctx *c, int rc)
 {
     if (rc == 0) return TRUE;
@@ -689,11 +696,13 @@ int lo_ocp_solve(lo_ocp *ocp, const lo_solver_options *o, const lo_ocp_guess *gu
     lo_ocp_eval_stats s0, s1;
     lo_ocp_eval_stats_get(ocp, &s0);
     double obj = NAN;
+    double cpu0 = cpu_now_s();
     c.t_start = now_s();
     c.iter = 0;
     c.inf_pr = c.inf_du = NAN;
     int st = IpoptSolve(p, z, g, &obj, res->lambda, res->zl, res->zu, &c);
     res->wall_s = now_s() - c.t_start;
+    res->cpu_s = cpu_now_s() - cpu0;
     FreeIpoptProblem(p);
     lo_ocp_eval_stats_get(ocp, &s1);
 

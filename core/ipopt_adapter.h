@@ -128,6 +128,8 @@ typedef struct lo_ocp_result {
     double wall_s;         /* whole solve [s] */
     double eval_s;         /* inside our evaluations [s] */
     double solver_s;       /* the rest: IPOPT + MUMPS [s] */
+    double cpu_s;          /* CPU time of this process during the solve [s] (wall_s includes
+                              waiting for a core on a loaded machine; cpu_s does not) */
     lo_ocp_eval_stats eval;
     int ndiag;
     char diag[LO_OCP_DIAG_MAX][LO_OCP_DIAG_LEN]; /* sentences, worst first */
