@@ -267,6 +267,7 @@ static int lo_submit_usage(FILE *out)
         "  --nodes N        override inputs.grid.nodes\n"
         "  --wait           wait for the job to finish (as `landopt wait`) and exit with its\n"
         "                   outcome\n"
+        "  --quiet          with --wait: no progress output, only the final status\n"
         "%s",
         lo_remote_common_help);
     return out == stdout ? LO_EXIT_OK : LO_EXIT_USAGE;
@@ -276,7 +277,7 @@ int lo_cmd_submit(int argc, char **argv)
 {
     lo_remote_opts o = {0};
     const char *file = NULL, *process = NULL, *tracking = NULL;
-    int reference = 0, wait = 0, nodes = 0;
+    int reference = 0, wait = 0, nodes = 0, quiet = 0;
     for (int i = 1; i < argc; i++) {
         int k = lo_remote_common_opt(argc, argv, &i, &o);
         if (k < 0) return LO_EXIT_USAGE;
@@ -287,6 +288,8 @@ int lo_cmd_submit(int argc, char **argv)
             reference = 1;
         } else if (!strcmp(a, "--wait")) {
             wait = 1;
+        } else if (!strcmp(a, "--quiet") || !strcmp(a, "-q")) {
+            quiet = 1;
         } else if ((!strcmp(a, "--process") || !strcmp(a, "--tracking") || !strcmp(a, "--nodes")) &&
                    i + 1 < argc) {
             const char *v = argv[++i];
@@ -428,7 +431,7 @@ int lo_cmd_submit(int argc, char **argv)
     if (wait) {
         fprintf(stderr, "submitted %s (process %s)\n", job, proc);
         json_decref(st);
-        return lo_cmd_wait_job(&c, job, 0, o.json, 0);
+        return lo_cmd_wait_job(&c, job, 0, o.json, quiet);
     }
     if (o.json && st)
         lo_remote_print_json(st);
@@ -598,8 +601,8 @@ int lo_cmd_wait_job(const lo_http_client *c, const char *job, double timeout_s, 
         st = NULL;
         if ((code = lo_remote_get_json(c, path, "wait", &st))) break;
         lo_wait_take(&w, st);
-        if (lo_status_terminal(w.status)) break;
         lo_wait_draw(&w);
+        if (lo_status_terminal(w.status)) break;
         double left = t_end > 0 ? t_end - lo_mono() : 0;
         if (t_end > 0 && left <= 0) {
             code = -1;

@@ -105,7 +105,9 @@ function makePanel(container, title, yLabel, lines, opts) {
       legend: { show: o.legend !== false, live: true },
       cursor: { sync: { key: 'landopt-t' } },
       series: [
-        { label: 't', value: (u, v) => (v == null ? '' : v.toFixed(3) + ' s') },
+        o.xLabel === 'iteration'
+          ? { label: 'iteration', value: (u, v) => (v == null ? '' : String(Math.round(v))) }
+          : { label: 't', value: (u, v) => (v == null ? '' : v.toFixed(3) + ' s') },
         ...lines.map((l) => ({
           label: l.label,
           stroke: l.color,

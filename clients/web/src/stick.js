@@ -121,7 +121,7 @@ class StickAnimation {
     const w = Math.max(320, Math.min(1100, this.container.clientWidth || 900));
     const e = this.ext;
     const aspect = (e.ymax - e.ymin) / (e.xmax - e.xmin);
-    const h = Math.max(200, Math.min(480, Math.round(w * aspect)));
+    const h = Math.max(200, Math.min(560, Math.round(w * aspect)));
     // when the height is the limit, narrow the canvas to the figure's own aspect
     this.canvas.width = Math.max(320, Math.min(w, Math.round(h / aspect)));
     this.canvas.height = h;
