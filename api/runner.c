@@ -29,7 +29,9 @@
  * x g, equipment excluded), both knees' Fax, Fap, Ftf, Flig, F_ACL in N and BW, the tracked
  * angles in the paper's reporting convention (trunk lean forward from the true vertical = lean
  * forward from the slope normal + slope angle; hip flexion; knee flexion = -knee_angle; ankle
- * dorsiflexion), the data, and the stick figure. Verification: lo_model_simulate integrates the
+ * dorsiflexion), the data, and the stick figure. Node 0 has no accelerations of its own (the
+ * collocation imposes no dynamics there; its xdot is interval 1's), so its joint moments and
+ * knee loads, which need qddot, are null. Verification: lo_model_simulate integrates the
  * optimal excitations from the optimal first state with 4 backward-Euler substeps per interval;
  * the largest distance between that trajectory and the collocation one is reported.
  */
@@ -471,7 +473,7 @@ static json_t *stage_document(skier_run *s, const lo_ocp_result *r, const char *
         if (lo_model_outputs_eval(s->model, x, xd, out) == 0) {
             for (int j = 0; j < NMF; j++)
                 row[j] = out->muscle_force[j];
-            for (int j = 0; j < NMOM; j++)
+            for (int j = 0; j < NMOM && k > 0; j++)
                 row[NMF + j] = out->net_moment[mom_coord[j]] *
                                lo_model_paper_moment_sign(mom_coord[j]) / p->body_mass;
             double *sn = row + NMF + NMOM;
@@ -493,7 +495,7 @@ static json_t *stage_document(skier_run *s, const lo_ocp_result *r, const char *
         for (int sd = 0; sd < 2; sd++) {
             lo_knee_loads l;
             double *kn = row + NMF + NMOM + NSNOW + sd * 10;
-            if (lo_knee_eval_jac(s->model, (enum lo_side)sd, x, xd, &l, NULL, NULL) == 0) {
+            if (k > 0 && lo_knee_eval_jac(s->model, (enum lo_side)sd, x, xd, &l, NULL, NULL) == 0) {
                 double v[5] = {l.fax, l.fap, l.ftf, l.flig, l.f_acl};
                 for (int c = 0; c < 5; c++)
                     kn[c] = v[c], kn[5 + c] = v[c] / s->bw;
@@ -565,9 +567,11 @@ static json_t *stage_document(skier_run *s, const lo_ocp_result *r, const char *
             for (int sub = 0; sub < LO_VERIFY_SUBSTEPS; sub++) {
                 int k = i * LO_VERIFY_SUBSTEPS + sub;
                 ts[k] = r->t[i] + (r->t[i + 1] - r->t[i]) * sub / LO_VERIFY_SUBSTEPS;
-                /* u of interval i+1 (backward Euler: u_{i+1} acts on (t_i, t_{i+1}]) */
-                memcpy(us + (size_t)(k + 1) * LO_NU, r->u + (size_t)(i + 1) * LO_NU,
-                       LO_NU * sizeof(double));
+                /* the control of interval i+1: backward Euler u_{i+1}, midpoint the mean */
+                double *uk = us + (size_t)(k + 1) * LO_NU;
+                const double *ua = r->u + (size_t)i * LO_NU, *ub = ua + LO_NU;
+                for (int j = 0; j < LO_NU; j++)
+                    uk[j] = job->s.scheme == LO_SCHEME_MIDPOINT ? 0.5 * (ua[j] + ub[j]) : ub[j];
             }
         ts[nsim - 1] = r->t[n - 1];
         memcpy(us, r->u, LO_NU * sizeof(double));
@@ -763,9 +767,19 @@ int lo_job_run(const lo_job *job, const lo_run_hooks *hooks, json_t **result, lo
                 if ((rc = fix_posture(&s, posture, err))) break;
             }
         }
-        lo_ocp_result_cleanup(&r);
+        /* the previous stage's multipliers too, when the job asks for IPOPT warm starts (same
+         * problem shape: only a weight and the fixed posture differ) */
+        lo_ocp_result prev = r;
+        memset(&r, 0, sizeof r);
         lo_ocp_guess g = {s.gx, s.gu, NULL, NULL, NULL};
-        if ((rc = lo_ocp_solve(s.ocp, &job->solver, &g, on_iteration, &rc_, NULL, &r, err))) break;
+        if (k > 0 && job->solver.warm_start && prev.lambda && prev.zl && prev.zu) {
+            g.lambda = prev.lambda;
+            g.zl = prev.zl;
+            g.zu = prev.zu;
+        }
+        rc = lo_ocp_solve(s.ocp, &job->solver, &g, on_iteration, &rc_, NULL, &r, err);
+        lo_ocp_result_cleanup(&prev);
+        if (rc) break;
         if (rc_.cancelled) r.status = LO_OCP_CANCELLED;
         json_array_append_new(stages, stage_document(&s, &r, rc_.stage, job->sweep[k]));
         if (!ok_status(r.status)) break;
