@@ -88,8 +88,8 @@ void lo_response_problem(lo_response *rs, int code, const lo_error *err)
     json_object_set_new(p, "title", json_string(lo_error_message(code)));
     json_object_set_new(p, "status", json_integer(status));
     const char *detail = err && *err->text ? err->text : lo_error_message(code);
-    json_object_set_new(
-        p, "detail", json_string(detail) ? json_string(detail) : json_string("(detail not UTF-8)"));
+    json_t *dj = json_string(detail);
+    json_object_set_new(p, "detail", dj ? dj : json_string("(detail not UTF-8)"));
     json_t *ptr = json_string(err ? err->pointer : "");
     json_object_set_new(p, "pointer", ptr ? ptr : json_string(""));
     json_object_set_new(p, "code", json_string(lo_error_name(code)));
@@ -440,17 +440,18 @@ static void lo_route_execute(lo_server *srv, const lo_request *rq, const char *p
         }
         return;
     }
+    /* the document of a new job is the accepted state as stored (the pool may claim it the
+     * moment it is kicked); a replay shows the job's current state */
+    lo_job_row cur = row;
+    if (existing && lo_store_get(srv->store, row.id, 0, &cur, NULL)) cur = row;
+    long pos = 0;
+    lo_store_queue_position(srv->store, cur.id, &pos, NULL);
     if (!existing) {
-        if (srv->pool) lo_pool_kick(srv->pool);
         lo_log(LO_LOG_INFO, "job accepted",
                json_pack("{s:s, s:s, s:s}", "job", row.id, "process", row.process, "owner",
                          row.owner));
+        if (srv->pool) lo_pool_kick(srv->pool);
     }
-    /* re-read for the queue position and the current state (an idempotent replay may be done) */
-    lo_job_row cur;
-    if (lo_store_get(srv->store, row.id, 0, &cur, NULL)) cur = row;
-    long pos = 0;
-    lo_store_queue_position(srv->store, cur.id, &pos, NULL);
     char loc[96];
     snprintf(loc, sizeof loc, "/jobs/%s", cur.id);
     lo_response_header(rs, "Location", loc);

@@ -1,0 +1,97 @@
+#!/usr/bin/env python3
+"""test_daemon_crash.py: kill -9 of landoptd while jobs run and wait, then a restart on the same
+data directory and port: no accepted job is lost, every one ends successful, no result is lost
+or duplicated, results fetched before the crash are unchanged, the jobs that were running were
+started again (attempts 2), and the killed daemon's solves died with it (the port is free at
+once and no orphan keeps solving: PR_SET_PDEATHSIG).
+"""
+import json
+import os
+import signal
+import sqlite3
+import sys
+import time
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from test_daemon_common import LANDOPTD, Daemon, check, done  # noqa
+
+
+def children_of(pid):
+    out = []
+    for p in os.listdir("/proc"):
+        if not p.isdigit():
+            continue
+        try:
+            stat = open("/proc/%s/stat" % p).read()
+        except OSError:
+            continue
+        fields = stat[stat.rfind(")") + 2:].split()
+        if int(fields[1]) == pid:
+            out.append(int(p))
+    return out
+
+
+def main():
+    if not os.access(LANDOPTD, os.X_OK):
+        print("SKIP: landoptd is not built")
+        sys.exit(0)
+    d = Daemon("crash", "--workers", "2")
+    os.system("rm -rf '%s'" % d.data)
+    d.start()
+    ids = [d.submit("selftest", {}) for _ in range(40)]
+    check(len(set(ids)) == 40, "40 jobs accepted")
+    # wait until some finished and some run, then kill -9
+    before = {}
+    t0 = time.time()
+    workers = []
+    while time.time() - t0 < 60:
+        st = [d.status(i) for i in ids]
+        done_ids = [s["jobID"] for s in st if s["status"] == "successful"]
+        running = [s["jobID"] for s in st if s["status"] == "running"]
+        if len(done_ids) >= 4 and running:
+            workers = children_of(d.proc.pid)
+            break
+        time.sleep(0.02)
+    for j in done_ids[:4]:
+        before[j] = d.request("GET", "/jobs/%s/results" % j)[2]
+    d.proc.send_signal(signal.SIGKILL)
+    d.proc.wait()
+    check(len(done_ids) < 40, "killed with %d of 40 done" % len(done_ids))
+    time.sleep(0.3)
+    alive = [w for w in workers if os.path.exists("/proc/%d" % w) and
+             open("/proc/%d/stat" % w).read().split()[2] != "Z"]
+    check(not alive, "no worker outlived the daemon (%s of %s)" % (alive, workers))
+    db = sqlite3.connect(os.path.join(d.data, "landopt.db"))
+    n_jobs = db.execute("SELECT COUNT(*) FROM jobs").fetchone()[0]
+    n_running = db.execute("SELECT COUNT(*) FROM jobs WHERE status='running'").fetchone()[0]
+    db.close()
+    check(n_jobs == 40, "all 40 accepted jobs are in the store after kill -9")
+    check(n_running >= 1, "%d jobs were running at the kill" % n_running)
+
+    d2 = Daemon("crash", "--workers", "2", data=d.data, port=d.port).start()
+    log = [json.loads(l) for l in open(d2.log_path) if l.startswith("{")]
+    start = [l for l in log if l["msg"] == "landoptd listening"][-1]
+    check(start["requeued"] == n_running, "the restart re-queued %d running jobs" % n_running)
+    fins = [d2.wait(i, timeout=180) for i in ids]
+    check(all(f["status"] == "successful" for f in fins),
+          "every accepted job ended successful: %s" % sorted(set(f["status"] for f in fins)))
+    check(max(f["attempts"] for f in fins) == 2 and min(f["attempts"] for f in fins) == 1,
+          "interrupted jobs ran twice, the others once")
+    for j, body in before.items():
+        check(d2.request("GET", "/jobs/%s/results" % j)[2] == body,
+              "result of %s unchanged by the crash" % j[:8])
+    db = sqlite3.connect(os.path.join(d.data, "landopt.db"))
+    n_res = db.execute("SELECT COUNT(*), COUNT(DISTINCT job_id) FROM results").fetchone()
+    orphans = db.execute("SELECT COUNT(*) FROM results WHERE job_id NOT IN (SELECT id FROM jobs)"
+                         ).fetchone()[0]
+    ok = db.execute("SELECT COUNT(*) FROM results WHERE json_extract(body, '$.status')='optimal'"
+                    ).fetchone()[0]
+    db.close()
+    check(n_res == (40, 40) and orphans == 0, "40 results, one per job (%s)" % (n_res,))
+    check(ok == 40, "every stored result is an optimal selftest result")
+    check(d2.stop() == 0, "the restarted daemon stops cleanly")
+    done("test_daemon_crash")
+
+
+if __name__ == "__main__":
+    main()
