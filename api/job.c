@@ -474,12 +474,8 @@ static int parse_source(const json_t *v, const char *pointer, int allow_q, int a
 /* A copy of the inputs for provenance: the tracking member is replaced by a description. */
 static json_t *options_copy(const json_t *inputs, const lo_job *job)
 {
-    json_t *o = json_deep_copy(inputs ? inputs : json_object());
+    json_t *o = inputs ? json_deep_copy(inputs) : json_object();
     if (!o) return NULL;
-    if (!inputs) {
-        json_decref(o);
-        o = json_object();
-    }
     if (job->tracking)
         json_object_set_new(
             o, "tracking",

@@ -122,7 +122,7 @@ int lo_cmd_solve(int argc, char **argv)
     if (lo_runner_init(model, &err)) {
         fprintf(stderr, "landopt solve: model file %s: %s%s%s\n", model, err.pointer,
                 err.pointer[0] ? ": " : "", err.text);
-        return err.code == LO_EIO ? LO_EXIT_INVALID : LO_EXIT_INVALID;
+        return LO_EXIT_INVALID; /* an unreadable or invalid model file */
     }
     json_error_t je;
     json_t *doc = json_load_file(jobfile, JSON_REJECT_DUPLICATES, &je);
