@@ -9,8 +9,9 @@ progress rise to 100; status(); results() as a dict (numpy arrays when numpy is 
 plain lists with arrays=False) and as CSV and .sto text; list() with a status filter; an
 invalid job raises InvalidJob carrying the problem document and its JSON pointer; a wrong token
 raises AuthError; cancel() of a running study makes wait() raise JobCancelled; an unreachable
-daemon raises Unreachable; the plot_study example prints its comparison table from a saved
-result. Prints "N passed, N failed".
+daemon raises Unreachable; a coarse skier job's result has the paper's series and the stick
+figure; the plot_study example prints its comparison table for that job (and writes the five
+figures when matplotlib is importable) and from a saved result. Prints "N passed, N failed".
 """
 
 import json
@@ -212,6 +213,52 @@ def main():
         else:
             raise AssertionError("no Unreachable")
 
+    def skier_result_has_the_papers_series():
+        # a coarse track job on the reference landing (it may stop at max_iter: not_converged)
+        st = c.submit_reference(process="track", nodes=16, solver={"max_iter": 150})
+        final = c.wait(st["jobID"], timeout=300, raise_on_failure=False)
+        assert final["status"] in ("successful", "failed"), final
+        assert final.get("resultStatus") in ("optimal", "acceptable", "not_converged"), final
+        state["skier"] = st["jobID"]
+        r = c.results(st["jobID"], arrays=False)
+        runs = lc.runs_of(r)
+        assert len(runs) == 1, [n for n, _ in runs]
+        series = runs[0][1]["series"]
+        n = len(runs[0][1]["time"])
+        assert n == 16, n
+        for name in ("knee_r/F_acl_bw", "knee_l/F_acl_bw", "angle/trunk_lean_deg",
+                     "angle/knee_flexion_r_deg", "moment/knee_r_nm_per_kg",
+                     "snow/total_normal_bw"):
+            assert name in series and len(series[name]) == n, name
+        assert sum(1 for k in series if k.startswith("a/")) == 16
+        stick = runs[0][1]["stick"]
+        assert len(stick) == n and all(len(p) == 2 for p in stick[0]), len(stick)
+        try:
+            import numpy as np
+        except ImportError:
+            return
+        ra = c.results(st["jobID"])
+        assert ra["stick"].shape == (n, len(stick[0]), 2), ra["stick"].shape
+
+    def plot_study_on_the_skier_job():
+        assert state.get("skier"), "no skier job (an earlier case failed)"
+        figs = os.path.join(TMP, "figures-skier")
+        out = subprocess.run([sys.executable, os.path.join(SRC, "clients", "python", "examples",
+                                                           "plot_study.py"),
+                              "--url", url, "--token", TOKEN, "--job", state["skier"],
+                              "--out", figs], capture_output=True, text=True, timeout=120)
+        assert out.returncode == 0, out.stdout + out.stderr
+        row = [l for l in out.stdout.splitlines() if l.startswith("peak ACL right")]
+        assert row and any(ch.isdigit() for ch in row[0]), out.stdout
+        try:
+            import matplotlib  # noqa: F401
+        except ImportError:
+            assert "matplotlib is not installed" in out.stdout, out.stdout
+            return
+        for f in ("fig_acl.png", "fig_angles.png", "fig_moments.png", "fig_activations.png",
+                  "fig_snow.png"):
+            assert os.path.getsize(os.path.join(figs, f)) > 10000, f
+
     def plot_study_prints_the_table_from_a_file():
         path = os.path.join(TMP, "selftest.json")
         with open(path, "w") as f:
@@ -229,7 +276,8 @@ def main():
                    results_as_dict_and_arrays, results_as_csv_and_sto, list_filters_by_status,
                    invalid_job_raises_with_pointer, unknown_job_raises_not_found,
                    wrong_token_raises_auth_error, cancel_makes_wait_raise_cancelled,
-                   unreachable_daemon_raises, plot_study_prints_the_table_from_a_file):
+                   unreachable_daemon_raises, skier_result_has_the_papers_series,
+                   plot_study_on_the_skier_job, plot_study_prints_the_table_from_a_file):
             case(fn)
     finally:
         daemon.terminate()

@@ -35,7 +35,11 @@ RUN_STYLE = ["-", "--", ":"]
 
 
 def split_side(name):
-    """'knee_flexion_r_deg' -> ('knee_flexion', 'r'); 'vasti_l' -> ('vasti', 'l')."""
+    """'knee_flexion_r_deg' -> ('knee_flexion', 'r'); 'vasti_l' -> ('vasti', 'l');
+    'r_normal' -> ('normal', 'r')."""
+    for side in ("total", "r", "l"):
+        if name.startswith(side + "_"):
+            return name[len(side) + 1:], side
     for side in ("total", "r", "l"):
         tag = "_" + side
         if name.endswith(tag):
@@ -140,8 +144,14 @@ def get_runs(args, client):
             "  it %s" % it if it is not None else ""))
         sys.stderr.flush()
 
-    client.wait(job, progress=show)
+    final = client.wait(job, progress=show, raise_on_failure=False)
     sys.stderr.write("\n")
+    if final.get("status") == "dismissed":
+        raise LandoptError("job %s was cancelled" % job)
+    if final.get("status") != "successful":
+        # a solve that stopped short (not_converged) still has a result worth looking at
+        print("plot_study: job %s %s (%s); plotting what it has"
+              % (job, final.get("status"), final.get("message", "")))
     return runs_of(client.results(job, arrays=False))
 
 

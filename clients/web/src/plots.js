@@ -11,8 +11,10 @@ const SIDE_COLOR = { r: '#d62728', l: '#1f77b4', total: '#333333' };
 const RUN_DASH = [null, [7, 4], [2, 3]];
 const EXTRA_COLORS = ['#2ca02c', '#9467bd', '#8c564b', '#e377c2', '#ff7f0e', '#17becf'];
 
-// Splits "knee_flexion_r_deg" / "vasti_r" / "hip_r_nm_per_kg" into {base, side, rest}.
+// Splits "knee_flexion_r_deg" / "vasti_r" / "hip_r_nm_per_kg" / "r_normal" into {base, side, rest}.
 function splitSide(name) {
+  const pre = /^(r|l|total)_(.+)$/.exec(name); // snow/<side>_normal_bw
+  if (pre) return { base: pre[2], side: pre[1], rest: '' };
   const m = /^(.*?)_(r|l|total)(_.*)?$/.exec(name);
   if (!m) return { base: name, side: '', rest: '' };
   return { base: m[1], side: m[2], rest: m[3] || '' };
