@@ -4,8 +4,8 @@
  * for the boot are in passive.h.
  *
  * The soft-plus f+(x; x0) = (x + sqrt(x^2 + x0^2))/2 is evaluated in the cancellation-free form
- * x0^2 / (2 (r - x)) for x < 0, and its antiderivative's logarithm ln((x + r)/x0) as
- * ln(x0/(r - x)) there, so deep in the free range neither loses digits.
+ * x0^2 / (2 (r - x)) for x < 0, and its antiderivative S = (x^2 + x r + x0^2 ln((x + r)/x0))/4
+ * as x0^2 (x/(r - x) + ln(x0/(r - x)))/4 there, so deep in the free range neither loses digits.
  */
 #include "passive.h"
 
@@ -21,8 +21,9 @@ double lo_softplus(double x, double x0, double *dfdx)
 double lo_softplus_integral(double x, double x0)
 {
     double r = sqrt(x * x + x0 * x0);
-    double lg = x >= 0 ? log((x + r) / x0) : log(x0 / (r - x));
-    return 0.5 * (0.5 * x * x + 0.5 * (x * r + x0 * x0 * lg));
+    if (x >= 0) return 0.25 * (x * x + x * r + x0 * x0 * log((x + r) / x0));
+    /* x^2 + x r = x x0^2/(r - x) for x < 0, without the cancellation */
+    return 0.25 * x0 * x0 * (x / (r - x) + log(x0 / (r - x)));
 }
 
 void lo_joint_limit_moment(const lo_joint_limit *p, double phi, double phidot, lo_moment *out)
