@@ -64,13 +64,15 @@ static int fail_invalid(const char *what, const lo_error *err)
     return LO_EXIT_INVALID;
 }
 
-static int print_json(json_t *doc)
+/* Prints doc (stolen). describe uses full precision (17 digits), so its "model" read back as a
+ * model file gives the same parameters and hash; eval rounds to 10 significant digits. */
+static int print_json(json_t *doc, int precision)
 {
     if (!doc) {
         fprintf(stderr, "landopt model: out of memory\n");
         return LO_EXIT_INTERNAL;
     }
-    int rc = json_dumpf(doc, stdout, JSON_INDENT(2) | JSON_REAL_PRECISION(10));
+    int rc = json_dumpf(doc, stdout, JSON_INDENT(2) | JSON_REAL_PRECISION(precision));
     json_decref(doc);
     fputc('\n', stdout);
     return rc == 0 && fflush(stdout) == 0 ? LO_EXIT_OK : LO_EXIT_INTERNAL;
@@ -280,7 +282,7 @@ int lo_cmd_model(int argc, char **argv)
     lo_error_clear(&err);
     static lo_model_params p;
     if (lo_model_params_load_file(model_file, &p, &err)) return fail_invalid("model file", &err);
-    if (!strcmp(sub, "describe")) return print_json(lo_model_describe_json(&p));
+    if (!strcmp(sub, "describe")) return print_json(lo_model_describe_json(&p), 17);
 
     lo_model *m = NULL;
     if (lo_model_create(&p, &m, &err)) return fail_invalid("model", &err);
@@ -291,5 +293,5 @@ int lo_cmd_model(int argc, char **argv)
     }
     json_t *doc = eval_doc(m, x, xdot, u);
     lo_model_destroy(m);
-    return doc ? print_json(doc) : LO_EXIT_INTERNAL;
+    return doc ? print_json(doc, 10) : LO_EXIT_INTERNAL;
 }

@@ -71,6 +71,16 @@ assert [k for k in pa if pa[k] != pb[k]] == ["snow.stiffness", "muscles.vasti_l.
 assert a["model_hash"] != b["model_hash"]
 EOF
 
+# describe's "model" is a complete model file: read back, it gives the same hash
+python3 -c "import json,sys; json.dump(json.load(open(sys.argv[1]))['model'], open(sys.argv[2], 'w'))" \
+    "$T/describe.json" "$T/full_model.json"
+"$B" model describe --model "$T/full_model.json" > "$T/describe3.json"
+python3 - "$T/describe.json" "$T/describe3.json" <<'EOF'
+import json, sys
+a, b = (json.load(open(f)) for f in sys.argv[1:3])
+assert a["model_hash"] == b["model_hash"], (a["model_hash"], b["model_hash"])
+EOF
+
 # eval: right ski 0.1 mm in the snow (the skis are flat: tilt + hip + knee + ankle = 0)
 cat > "$T/state.json" <<'EOF'
 {"q": {"trunk_ty": 0.9791, "trunk_tilt": -0.6, "hip_flexion_r": 1.0, "knee_angle_r": -0.7,
