@@ -805,12 +805,18 @@ static json_t *object_input(const char *title, const char *description, json_t *
 
 json_t *lo_process_describe_json(const char *process_id)
 {
+    return lo_process_describe_json_lim(process_id, NULL);
+}
+
+json_t *lo_process_describe_json_lim(const char *process_id, const lo_job_limits *limits)
+{
     const process_info *pi = NULL;
     for (int k = 0; k < nprocesses; k++)
         if (process_id && !strcmp(processes[k].id, process_id)) pi = &processes[k];
     if (!pi) return NULL;
     lo_job_limits lim;
     lo_job_limits_default(&lim);
+    if (limits) lim = *limits;
     json_t *d = process_summary(pi);
     json_t *in = json_object();
     int selftest = !strcmp(pi->id, "selftest");
@@ -858,6 +864,11 @@ json_t *lo_process_describe_json(const char *process_id)
         static const char *const groups[] = {"weights", "acl", "constraints", "grid"};
         static const char *const titles[] = {"Objective weights", "ACL term (eq. 10)",
                                              "Constraints", "Time grid"};
+        static const char *const docs[] = {
+            "J = w_tracking J1 + J2(w_mus) + w J_acl + regularization (eqs. 4, 5, 9, 10)",
+            "normalisation c and window [t_c, t_c + window_s] of J_acl",
+            "eq. 3c (initial hip position = data) and the initial posture (section 2.4)",
+            "collocation nodes between t0 and t1 (touchdown at 0)"};
         for (int g = 0; g < 4; g++) {
             json_t *props = json_object();
             for (int k = 0; k < nsettings; k++) {
@@ -875,7 +886,7 @@ json_t *lo_process_describe_json(const char *process_id)
                               "numbers, m and rad]}; minimize_acl with a warm start defaults to "
                               "the warm start's result",
                               "default"));
-            json_object_set_new(in, groups[g], object_input(titles[g], titles[g], props));
+            json_object_set_new(in, groups[g], object_input(titles[g], docs[g], props));
         }
         json_object_set_new(
             in, "warm_start",

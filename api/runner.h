@@ -80,5 +80,8 @@ int lo_job_run(const lo_job *job, const lo_run_hooks *hooks, json_t **result, lo
  * id, title, description, inputs with types/units/defaults/ranges, outputs). New references. */
 json_t *lo_process_list_json(void);
 json_t *lo_process_describe_json(const char *process_id); /* NULL for an unknown id */
+/* The same with the maxima of nodes, iterations, wall time and sweep length taken from lim (the
+ * daemon's settings); lim NULL = lo_job_limits_default. */
+json_t *lo_process_describe_json_lim(const char *process_id, const lo_job_limits *lim);
 
 #endif

@@ -242,6 +242,23 @@ static void process_descriptions_are_complete(void)
         json_decref(d);
     }
     EXPECT_TRUE(lo_process_describe_json("nope") == NULL);
+    /* the daemon's limits show as maxima */
+    lo_job_limits lim;
+    lo_job_limits_default(&lim);
+    lim.max_nodes = 77;
+    lim.max_iter = 123;
+    json_t *d = lo_process_describe_json_lim("track", &lim);
+    ASSERT_TRUE(d != NULL);
+    json_t *in = json_object_get(d, "inputs");
+    json_t *nodes = json_object_get(
+        json_object_get(json_object_get(json_object_get(in, "grid"), "schema"), "properties"),
+        "nodes");
+    EXPECT_NEAR(json_number_value(json_object_get(nodes, "maximum")), 77, 0);
+    json_t *mi = json_object_get(
+        json_object_get(json_object_get(json_object_get(in, "solver"), "schema"), "properties"),
+        "max_iter");
+    EXPECT_NEAR(json_number_value(json_object_get(mi, "maximum")), 123, 0);
+    json_decref(d);
     json_decref(list);
 }
 
