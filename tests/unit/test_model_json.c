@@ -3,7 +3,8 @@
  * (core/model_params.c, api/model_json.c).
  *
  * - The table: unique names, every default inside its range, per-muscle names from
- *   lo_muscle_name, estimates listed, the hash stable and sensitive to any one value.
+ *   lo_muscle_name, estimates listed, the hash stable and sensitive to any one value; validate
+ *   rejects a value just above max, just below min or NaN in every entry, naming that entry.
  * - Round trip: the defaults written by to_json and read by from_json over a struct with every
  *   value changed give the defaults back bit for bit (also through a JSON string).
  * - Errors: unknown field (top, nested, muscle), wrong type, object expected, bad array length,
@@ -75,6 +76,35 @@ static void test_table(void)
     EXPECT_NEAR(D.ski.joint_k[7], 382, 0);
     EXPECT_NEAR(D.boot_moment.k_forward * M_PI / 180, 7.0, 1e-12);
     EXPECT_NEAR(D.boot_moment.k_rear * M_PI / 180, 35.0, 1e-12);
+}
+
+/* Every entry's range is enforced by validate, with that entry's pointer; NaN too. */
+static void test_validate_ranges(void)
+{
+    lo_param_info info;
+    int n = lo_model_params_count();
+    for (int i = 0; i < n; i++) {
+        lo_model_params_info(i, &info);
+        for (int side = 0; side < 3; side++) {
+            lo_model_params p = D;
+            double *v = lo_model_params_value(&p, &info);
+            int j = info.n - 1;
+            v[j] = side == 0   ? info.max + 1e-9 * (1 + fabs(info.max))
+                   : side == 1 ? info.min - 1e-9 * (1 + fabs(info.min))
+                               : NAN;
+            lo_error err;
+            lo_error_clear(&err);
+            EXPECT_INT_EQ(lo_model_params_validate(&p, &err), LO_EINVAL);
+            char want[LO_ERROR_POINTER_MAX];
+            size_t k = 0;
+            want[k++] = '/';
+            for (const char *c = info.name; *c; c++)
+                want[k++] = *c == '.' ? '/' : *c;
+            want[k] = 0;
+            if (info.n > 1) snprintf(want + k, sizeof want - k, "/%d", j);
+            EXPECT_STR_EQ(err.pointer, want);
+        }
+    }
 }
 
 static void count_estimate(const lo_param_info *info, void *ctx)
@@ -326,6 +356,7 @@ int main(void)
 {
     lo_model_params_default(&D);
     TEST_RUN(test_table);
+    TEST_RUN(test_validate_ranges);
     TEST_RUN(test_estimates_and_hash);
     TEST_RUN(test_round_trip);
     TEST_RUN(test_errors);
