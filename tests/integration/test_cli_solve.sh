@@ -125,10 +125,12 @@ echo '{"process": "minimize_acl", "inputs": {"warm_start": {"job": "nosuchjob"}}
 expect_exit 3 "$B" solve "$T/ref.json" --quiet 2>/dev/null
 
 # --- SIGINT cancels
-sed 's/"max_iter": 40/"max_iter": 3000/' "$T/base.job.json" > "$T/long.job.json"
-"$B" solve "$T/long.job.json" -o "$T/long.json" --quiet 2> "$T/long.err" &
+# (tolerances no solve reaches, so it is still running when the signal comes)
+sed 's/"max_iter": 40/"max_iter": 3000, "tol": 1e-12, "constr_viol_tol": 1e-12/' \
+    "$T/base.job.json" > "$T/long.job.json"
+"$B" solve "$T/long.job.json" -o "$T/long.json" 2> "$T/long.err" &
 pid=$!
-sleep 3
+for _ in $(seq 100); do grep -q "iter    3" "$T/long.err" 2>/dev/null && break; sleep 0.2; done
 kill -INT $pid
 set +e; wait $pid; rc=$?; set -e
 [ $rc = 4 ] || fail "cancelled solve exited $rc: $(tail -3 "$T/long.err")"
