@@ -192,7 +192,7 @@ typedef struct param_def {
      "rad",                                                                                        \
      MAN21,                                                                                        \
      0,                                                                                            \
-     label ": lower end of the free range"},                                                       \
+     label ": lower end of the free range (gait2d: hip -30 deg, knee -160 deg)"},                  \
         {"limits." key ".max",                                                                     \
          0,                                                                                        \
          1,                                                                                        \
@@ -202,7 +202,7 @@ typedef struct param_def {
          "rad",                                                                                    \
          MAN21,                                                                                    \
          0,                                                                                        \
-         label ": upper end of the free range"},                                                   \
+         label ": upper end of the free range (gait2d: hip 160 deg, knee 5 deg)"},                 \
         {"limits." key ".k",                                                                       \
          0,                                                                                        \
          1,                                                                                        \
@@ -222,7 +222,7 @@ typedef struct param_def {
          "rad",                                                                                    \
          MAN21,                                                                                    \
          0,                                                                                        \
-         label ": soft-plus smoothing width"},                                                     \
+         label ": soft-plus smoothing width (gait2d: 2 deg)"},                                     \
     {                                                                                              \
         "limits." key ".b", 0, 1, OFF(f.b), 0, 100, "N m s/rad", MAN21, 0,                         \
             label ": viscous damping"                                                              \
@@ -277,19 +277,20 @@ static const param_def defs[] = {
     LIMIT("hip", hip_limit, "hip"),
     LIMIT("knee", knee_limit, "knee"),
     {"boot.neutral", 0, 1, OFF(boot_moment.neutral), -0.5, 0.8, "rad", BOOT34, 1,
-     "built-in forward lean: ankle angle (dorsiflexion +) where forward loading starts"},
+     "built-in forward lean: ankle angle (dorsiflexion +) where forward loading starts "
+     "(default 15 deg)"},
     {"boot.k_forward", 0, 1, OFF(boot_moment.k_forward), 0, 1e5, "N m/rad", BOOT34, 1,
      "forward (dorsiflexion) loading stiffness (default 7 N m/deg)"},
     {"boot.k_rear", 0, 1, OFF(boot_moment.k_rear), 0, 1e5, "N m/rad", BOOT34, 1,
      "rear-spoiler stiffness beyond the free play (default 35 N m/deg)"},
     {"boot.free_play", 0, 1, OFF(boot_moment.free_play), 0, 0.5, "rad", BOOT34, 1,
-     "free play behind the neutral angle before the rear spoiler acts"},
+     "free play behind the neutral angle before the rear spoiler acts (default 3 deg)"},
     {"boot.unload_ratio", 0, 1, OFF(boot_moment.unload_ratio), 0.05, 1, "-", BOOT34, 1,
      "unloading-branch moment / loading-branch moment at the same angle (1: no hysteresis)"},
     {"boot.omega0", 0, 1, OFF(boot_moment.omega0), 1e-3, 10, "rad/s", BOOT34, 1,
      "angular-velocity scale of the smooth loading/unloading blend"},
     {"boot.smooth", 0, 1, OFF(boot_moment.smooth), 1e-4, 0.2, "rad", BOOT34, 1,
-     "soft-plus smoothing width of the branches"},
+     "soft-plus smoothing width of the branches (default 1 deg)"},
     {"boot.damping", 0, 1, OFF(boot_moment.damping), 0, 100, "N m s/rad",
      "[E] as gait2d joint damping", 1, "additional linear ankle damping"},
     {"fmax", 1, 1, MOFF(fmax), 1, 20000, "N", GERR, 0, "maximal isometric force"},
@@ -325,7 +326,8 @@ static const param_def defs[] = {
      0, "gravitational acceleration"},
     {"environment.slope", 0, 1, OFF(slope), -M_PI / 3, M_PI / 3, "rad",
      "[E/D] trunk lean 54.9 deg to the vertical (Heinrich 2020) implies 25-30 deg", 1,
-     "landing-slope inclination; gravity is g (sin slope, -cos slope) in the slope frame"},
+     "landing-slope inclination (default 26 deg); gravity is g (sin slope, -cos slope) in the "
+     "slope frame"},
 };
 #define NDEFS ((int)(sizeof defs / sizeof defs[0]))
 _Static_assert(LO_PARAM_NSKISEG <= LO_PARAM_ARRAY_MAX, "array entries fit LO_PARAM_ARRAY_MAX");
