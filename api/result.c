@@ -319,12 +319,14 @@ int lo_result_summarize(json_t *result, lo_error *err)
     /* RMSD over the nodes per coordinate that has data */
     json_t *rd = json_object(), *rm = json_object();
     const json_t *units = json_object_get(result, "units");
+    const json_t *tracked = json_object_get(result, "tracked"); /* when given: RMSD of these */
     for (int i = 0; i < LO_NQ; i++) {
         char qn[80], dn[80];
         snprintf(qn, sizeof qn, "q/%s", lo_coord_name(i));
         snprintf(dn, sizeof dn, "data/%s", lo_coord_name(i));
         const json_t *q = series_of(result, qn), *d = series_of(result, dn);
         if (!q || !d || n == 0) continue;
+        if (json_is_object(tracked) && !json_object_get(tracked, lo_coord_name(i))) continue;
         double ss = 0;
         int cnt = 0;
         for (int k = 0; k < n; k++) {

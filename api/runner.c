@@ -465,6 +465,7 @@ static json_t *stage_document(skier_run *s, const lo_ocp_result *r, const char *
     static const char *const mom_name[NMOM] = {"hip_r", "knee_r", "ankle_r",
                                                "hip_l", "knee_l", "ankle_l"};
     lo_model_outputs *out = malloc(sizeof *out);
+    double jacl = 0.0;
     for (int k = 0; o && out && k < n; k++) {
         const double *x = r->x + (size_t)k * LO_NX, *xd = r->xdot + (size_t)k * LO_NX;
         double *row = o + (size_t)k * ncols;
@@ -499,6 +500,11 @@ static json_t *stage_document(skier_run *s, const lo_ocp_result *r, const char *
                 double v[5] = {l.fax, l.fap, l.ftf, l.flig, l.f_acl};
                 for (int c = 0; c < 5; c++)
                     kn[c] = v[c], kn[5 + c] = v[c] / s->bw;
+                /* J_acl (eq. 10) unweighted, rectangle rule on the nodes: interval i weighted by
+                 * its overlap with the window, as the OCP's backward-Euler quadrature does */
+                double ta = job->s.touchdown_s, tb = ta + job->s.acl_window_s;
+                double ov = fmin(r->t[k], tb) - fmax(r->t[k - 1], ta);
+                if (ov > 0) jacl += ov * 0.5 * (l.f_acl / job->s.acl_c) * (l.f_acl / job->s.acl_c);
             }
         }
         const double *q = x + LO_X_Q;
@@ -645,6 +651,15 @@ static json_t *stage_document(skier_run *s, const lo_ocp_result *r, const char *
     json_object_set_new(d, "units", units);
     json_object_set_new(d, "stick", stick);
     json_object_set_new(d, "objective", objective_json(r));
+    json_object_set_new(json_object_get(d, "objective"), "acl_unweighted", jnum(jacl));
+    json_t *tracked = json_object();
+    for (int i = 0; i < LO_NQ; i++)
+        if (job->sigma[i] > 0)
+            json_object_set_new(tracked, lo_coord_name(i),
+                                json_real(strcmp(lo_coord_unit(i), "rad")
+                                              ? job->sigma[i]
+                                              : job->sigma[i] * 180.0 / LO_PI));
+    json_object_set_new(d, "tracked", tracked);
     json_object_set_new(d, "solver", solver_json(r));
     json_object_set_new(d, "diagnosis", diagnosis_json(r));
     json_object_set_new(d, "verification", ver);

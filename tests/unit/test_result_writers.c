@@ -99,6 +99,14 @@ static void summary_finds_peaks_rmsd_and_posture(void)
     /* rmsd: q - data = -0.01 rad everywhere */
     EXPECT_NEAR(json_number_value(json_object_get(json_object_get(s, "rmsd_deg"), "hip_flexion_r")),
                 0.01 * 180.0 / PI, 1e-9);
+    /* only the tracked coordinates when the result says which */
+    json_object_set_new(r, "tracked", json_pack("{s:f}", "knee_angle_r", 3.0));
+    ASSERT_INT_EQ(lo_result_summarize(r, NULL), 0);
+    s = json_object_get(r, "summary");
+    EXPECT_INT_EQ(json_object_size(json_object_get(s, "rmsd_deg")), 0);
+    json_object_del(r, "tracked");
+    ASSERT_INT_EQ(lo_result_summarize(r, NULL), 0);
+    s = json_object_get(r, "summary");
     json_t *at = json_object_get(s, "at_peak_acl_r");
     EXPECT_NEAR(json_number_value(json_object_get(at, "time_s")), 0.02, 1e-12);
     EXPECT_NEAR(json_number_value(json_object_get(at, "trunk_lean_deg")), 54.9, 1e-9);
