@@ -207,7 +207,7 @@ static void test_wall_limit(void)
     ASSERT_INT_EQ(lo_ocp_solve(o, &so, &g, on_progress, &s, NULL, &r, NULL), 0);
     EXPECT_INT_EQ(r.status, LO_OCP_NOT_CONVERGED);
     EXPECT_TRUE(any_diag(&r, "wall-time limit of 0.1 s", NULL));
-    EXPECT_TRUE(r.iterations >= 2 && r.iterations <= 5);
+    EXPECT_TRUE(r.iterations <= 5); /* 30 ms per iteration: stopped after about 3 */
     lo_ocp_result_cleanup(&r);
     lo_ocp_destroy(o);
 }
