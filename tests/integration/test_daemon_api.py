@@ -198,14 +198,16 @@ def main():
     check(len(seen) == total and len(set(seen)) == total, "pages of 3 list all %d jobs" % total)
     st, _, page = d.json("GET", "/jobs?status=dismissed")
     check(st == 200 and page["numberMatched"] == 3 and
-          all(j["status"] == "dismissed" for j in page["jobs"]), "status filter")
+          all(j["status"] == "dismissed" for j in page["jobs"]),
+          "status filter (%s %s)" % (st, page and page.get("numberMatched")))
 
     # --- idempotency
     k = {"Idempotency-Key": "retry-7"}
     st1, h1, a = d.json("POST", "/processes/selftest/execution", {"inputs": {}}, k)
     st2, h2, b = d.json("POST", "/processes/selftest/execution", {"inputs": {}}, k)
     check(st1 == 201 and st2 == 200 and a["jobID"] == b["jobID"] and
-          h2.get("idempotent-replayed") == "true", "Idempotency-Key replays the first job")
+          h2.get("idempotent-replayed") == "true",
+          "Idempotency-Key replays the first job (%s %s %s %s)" % (st1, st2, a, b))
 
     # --- bad inputs: status, pointer, nothing stored
     before = d.count_jobs()
@@ -261,7 +263,8 @@ def main():
     # --- metrics
     st, _, m = d.request("GET", "/metrics")
     m = m.decode()
-    check(st == 200 and 'landopt_jobs{state="dismissed"} 3' in m, "metrics: jobs by state")
+    check(st == 200 and 'landopt_jobs{state="dismissed"} 3' in m,
+          "metrics: jobs by state (%s)" % [l for l in m.splitlines() if "dismissed" in l][:1])
     check('landopt_http_requests_total{code="422"}' in m and "landopt_queue_length" in m and
           "landopt_solve_duration_seconds_count" in m, "metrics: requests by code, queue, solves")
 

@@ -79,6 +79,8 @@ class Daemon:
         self.dir = os.path.join(TMP, name)
         os.makedirs(self.dir, exist_ok=True)
         self.data = data or os.path.join(self.dir, "data")
+        if not data:  # a fresh store; a restart passes the old data directory
+            subprocess.run(["rm", "-rf", self.data, os.path.join(self.dir, "landoptd.log")])
         self.log_path = os.path.join(self.dir, "landoptd.log")
         self.args = list(args)
         self.env = dict(os.environ)
