@@ -120,7 +120,7 @@ assert a["weight"] == 1.0 and "acl" in a["objective"], a["objective"]
 # the OCP's weighted J_acl equals the one recomputed from the result's knee traces
 o = a["objective"]
 assert abs(o["acl"] - o["acl_unweighted"]) <= 1e-9 + 1e-6 * o["acl"], o
-assert set(a["tracked"]) == set(k[2:] for k in a["series"] if k.startswith("data/")), a["tracked"]
+assert set(a["tracked"]) == set(k[5:] for k in a["series"] if k.startswith("data/")), a["tracked"]
 for k, v in b["series"].items():
     if k.startswith("q/"):
         assert abs(a["series"][k][0] - v[0]) < 1e-9, (k, a["series"][k][0], v[0])
