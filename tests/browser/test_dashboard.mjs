@@ -6,7 +6,8 @@
 //   2. the submit form sends a selftest job; the job page shows its state and a progress bar
 //      that reaches 100 % (live, through the event stream), then plots and the download buttons;
 //   3. an invalid job (grid nodes 1) shows the daemon's error and marks the field it points at;
-//   4. a coarse skier job (track on the reference landing) ends with the paper's figures drawn:
+//   4. a coarse skier job (track, the reference landing uploaded as a CSV file through the form)
+//      shows live progress and IPOPT iterations, then ends with the paper's figures drawn:
 //      ACL force, angles, moments, the 16 activations, snow forces, and the stick figure
 //      canvas with ink on it (the coarse solve may stop at its iteration limit: its result is
 //      still drawn); the job list shows the jobs in their final states;
@@ -181,10 +182,13 @@ try {
     assert(page.url().endsWith('#/submit'), 'stayed on the form');
   });
 
-  await check(`a coarse skier job (track, ${SKIER_NODES} nodes) draws the paper's figures and the stick figure`, async () => {
+  await check(`a coarse skier job (track, uploaded CSV, ${SKIER_NODES} nodes) runs live and draws the paper's figures and the stick figure`, async () => {
     await page.goto(url + '/#/submit');
     await page.waitForSelector('#process option[value=track]', { state: 'attached' });
     await page.selectOption('#process', 'track');
+    // the tracking data as an uploaded file (the form reads it and sends it inline as CSV)
+    await page.check('input[name=source][value=file]');
+    await page.setInputFiles('#file', join(SRC, 'data', 'reference_landing.csv'));
     await page.fill('input[name=nodes]', String(SKIER_NODES));
     await page.fill('input[name=max_iter]', String(SKIER_MAX_ITER));
     await page.click('#submit-job');

@@ -1,7 +1,8 @@
 // views.js: the dashboard's three pages, rendered into #view by the router in main.js.
 //
-//   #/                 the job list: live state and progress (one event stream per active job,
-//                      and a refresh of the list every few seconds for jobs submitted elsewhere)
+//   #/                 the job list: live state and progress (an event stream for each of up to
+//                      4 active jobs, and a refresh of the list every few seconds for the rest
+//                      and for jobs submitted elsewhere)
 //   #/submit           the job form: process, tracking data (the bundled reference landing or an
 //                      uploaded CSV/JSON/.mot file), objective weights, grid nodes, solver limit
 //   #/job/ID[/ID2]     one job, or two side by side (baseline solid vs ACL-minimised dashed):
@@ -106,7 +107,9 @@ async function viewJobs(root) {
   };
 
   const follow = (st) => {
-    if (TERMINAL.has(st.status) || streams.has(st.jobID) || streams.size >= 16) return;
+    // browsers open at most 6 HTTP/1.1 connections per host: stream at most 4 jobs, and
+    // let the periodic list refresh update the others
+    if (TERMINAL.has(st.status) || streams.has(st.jobID) || streams.size >= 4) return;
     const ac = new AbortController();
     streams.set(st.jobID, ac);
     page.aborts.push(ac);
