@@ -19,7 +19,8 @@
  *
  * Diagnosis, written for a person at the final iterate: the IPOPT outcome and what to try; the
  * DAE equations with the largest residual (name, value, node time); variables sitting at a
- * bound on a large part of the grid (a saturated muscle: u = 1, or an activation at its bound);
+ * bound on a large part of the grid (a saturated muscle: u = 1, or an activation at its bound;
+ * a variable at the 0 of a [0, hi] range is "off" and not reported);
  * the number of evaluation errors.
  */
 #include <IpStdCInterface.h>
@@ -517,6 +518,8 @@ static void diag_saturation(lo_ocp_result *r, lo_ocp *ocp, const double *z)
                 if (l == h) continue; /* fixed */
                 double b = side ? h : l;
                 if (!isfinite(b)) continue;
+                /* a [0, hi] range (excitation, activation) at 0 is "off", not saturated */
+                if (!side && b == 0.0 && isfinite(h) && h > 0) continue;
                 free_nodes++;
                 double tol = 1e-4 * fmax(1.0, fabs(b));
                 if (isfinite(l) && isfinite(h)) tol = fmax(tol, 1e-3 * (h - l));
