@@ -17,10 +17,14 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include <sys/stat.h>
+
 #include "cli.h"
 #include "lo_error.h"
 #include "result.h"
 #include "runner.h"
+
+#define LO_SOLVE_MAX_JOB_BYTES (64L << 20) /* a job file (inline data and results included) */
 
 static volatile sig_atomic_t g_cancel;
 
@@ -123,6 +127,12 @@ int lo_cmd_solve(int argc, char **argv)
         fprintf(stderr, "landopt solve: model file %s: %s%s%s\n", model, err.pointer,
                 err.pointer[0] ? ": " : "", err.text);
         return LO_EXIT_INVALID; /* an unreadable or invalid model file */
+    }
+    struct stat st;
+    if (stat(jobfile, &st) == 0 && st.st_size > LO_SOLVE_MAX_JOB_BYTES) {
+        fprintf(stderr, "landopt solve: %s has %lld bytes; a job file may have at most %ld\n",
+                jobfile, (long long)st.st_size, (long)LO_SOLVE_MAX_JOB_BYTES);
+        return LO_EXIT_INVALID;
     }
     json_error_t je;
     json_t *doc = json_load_file(jobfile, JSON_REJECT_DUPLICATES, &je);
