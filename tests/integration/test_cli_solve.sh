@@ -7,6 +7,7 @@
 #  - the skier on a very coarse short grid (8 nodes, -0.1..0.06 s, at most 40 iterations): the
 #    exit code matches the result's status (0 only for optimal/acceptable), every series has one
 #    value per node, summary, objective, solver statistics, verification and provenance exist;
+#  - the flight phase (11 nodes) converges: exit 0, verification drift and RMSD small;
 #  - minimize_acl warm-started from that result by job id (resolved from <id>.json next to the
 #    job): the initial posture is held to the baseline's first node;
 #  - SIGINT during a solve cancels it: exit 4, status "cancelled", the partial result written.
@@ -101,6 +102,29 @@ p = d["provenance"]
 assert len(p["model_hash"]) == 16 and len(p["data_hash"]) == 16 and p["estimates"], p
 assert len(d["stick"]) == n and len(d["stick"][0]) == 46
 print("skier: %s after %d iterations, %.1f s" % (d["status"], sm["iterations"], sm["solve_seconds"]))
+PY
+
+# --- a converged skier solve (the flight phase before touchdown, 11 nodes): exit 0, and the
+#     forward simulation of its excitations stays on the collocation trajectory
+cat > "$T/flight.job.json" <<'J'
+{"process": "track",
+ "inputs": {"grid": {"t0": -0.1, "t1": -0.03, "nodes": 11},
+            "acl": {"touchdown_s": -0.09, "window_s": 0.01},
+            "solver": {"max_iter": 600, "acceptable_tol": 0.01, "acceptable_iter": 10,
+                       "max_wall_s": 120}}}
+J
+set +e; "$B" solve "$T/flight.job.json" -o "$T/flight.json" --quiet 2> "$T/flight.err"; rc=$?; set -e
+[ $rc = 0 ] || fail "the flight-phase solve did not converge (exit $rc): $(tail -4 "$T/flight.err")"
+python3 - "$T/flight.json" <<'PY'
+import json, sys
+d = json.load(open(sys.argv[1]))
+assert d["status"] in ("optimal", "acceptable"), d["status"]
+v = d["verification"]
+assert v["completed"] and v["max_q_drift_deg"] < 2.0 and v["max_trunk_drift_m"] < 0.01, v
+assert max(d["summary"]["rmsd_deg"].values()) < 2.0, d["summary"]["rmsd_deg"]
+assert max(d["series"]["snow/total_normal_bw"]) < 0.1  # in the air
+print("flight: %s, %d iterations, drift %.3f deg" % (d["status"], d["solver"]["iterations"],
+                                                     v["max_q_drift_deg"]))
 PY
 
 # --- warm start by job id, initial posture held to the baseline's
