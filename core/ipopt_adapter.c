@@ -388,9 +388,11 @@ static void diag_outcome(lo_ocp_result *r, const solve_ctx *c, const lo_solver_o
         break;
     case Maximum_Iterations_Exceeded:
         diag_add(r,
-                 "IPOPT reached the iteration limit (max_iter %d) before converging. Try a "
-                 "larger max_iter, a warm start from this result, or a better initial guess.",
-                 o->max_iter);
+                 "IPOPT reached the iteration limit (max_iter %d) before converging (last "
+                 "primal infeasibility %.2g, dual infeasibility %.2g). Try a larger max_iter, "
+                 "a warm start from this result, a better initial guess, or a small "
+                 "regularisation (xdot, weight ~1e-3) if the dual infeasibility stalls.",
+                 o->max_iter, r->inf_pr, r->inf_du);
         break;
     case Maximum_CpuTime_Exceeded:
         diag_add(r,

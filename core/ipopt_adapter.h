@@ -121,7 +121,7 @@ typedef struct lo_ocp_result {
     double term[LO_OCP_MAX_TERMS]; /* weighted objective terms at the final iterate */
     double objective;              /* their sum */
     int iterations;
-    double inf_pr, inf_du; /* last reported (scaled) infeasibilities */
+    double inf_pr, inf_du; /* last reported by IPOPT (inf_pr: max constraint violation) */
     double max_violation;  /* max |g| at the final iterate, unscaled */
     int worst_row;         /* its row, or -1 */
     double worst_time;     /* node time of that row [s] */
