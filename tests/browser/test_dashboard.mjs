@@ -14,119 +14,24 @@
 //   5. two jobs side by side (#/job/A/B) draw two sets of lines;
 //   6. the CSV download arrives with a time column.
 // Screenshots go to $LANDOPT_TEST_TMP. Prints "N passed, N failed".
-import { spawn } from 'node:child_process';
-import { mkdirSync, mkdtempSync, rmSync, createWriteStream, readFileSync } from 'node:fs';
-import { createRequire } from 'node:module';
-import { createServer } from 'node:net';
-import { join, resolve, dirname } from 'node:path';
-import { fileURLToPath } from 'node:url';
-
-const here = dirname(fileURLToPath(import.meta.url));
-const SRC = process.env.LANDOPT_SOURCE_DIR || resolve(here, '..', '..');
-const BUILD = process.env.LANDOPT_BUILD_DIR;
-const TMP = process.env.LANDOPT_TEST_TMP || mkdtempSync('/tmp/landopt-browser-');
-if (!BUILD) {
-  console.error('LANDOPT_BUILD_DIR is not set');
-  process.exit(1);
-}
-rmSync(TMP, { recursive: true, force: true });
-mkdirSync(TMP, { recursive: true });
-const require = createRequire(join(SRC, 'clients', 'web', 'package.json'));
-const { chromium } = require('playwright-core');
+import { readFileSync } from 'node:fs';
+import { join } from 'node:path';
+import { SRC, TMP, check, assert, finish, startDaemon, launchBrowser } from './lib.mjs';
 
 // The skier job of step 4: coarse, so the test stays well under a minute.
 const SKIER_NODES = Number(process.env.LANDOPT_TEST_SKIER_NODES || 16);
 const SKIER_MAX_ITER = Number(process.env.LANDOPT_TEST_SKIER_MAX_ITER || 300);
 
-let passed = 0;
-let failed = 0;
-async function check(what, fn) {
-  try {
-    await fn();
-    passed++;
-    console.log(`ok    ${what}`);
-  } catch (e) {
-    failed++;
-    console.log(`FAIL  ${what}\n      ${String((e && e.stack) || e).split('\n').slice(0, 4).join('\n      ')}`);
-  }
-}
-function assert(cond, msg) {
-  if (!cond) throw new Error(msg || 'assertion failed');
-}
-
-function freePort() {
-  return new Promise((res, rej) => {
-    const s = createServer();
-    s.unref();
-    s.on('error', rej);
-    s.listen(0, '127.0.0.1', () => {
-      const { port } = s.address();
-      s.close(() => res(port));
-    });
-  });
-}
-
-async function startDaemon() {
-  const port = await freePort();
-  const data = join(TMP, 'data');
-  mkdirSync(data, { recursive: true });
-  const log = createWriteStream(join(TMP, 'landoptd.log'));
-  const p = spawn(join(BUILD, 'server', 'landoptd'),
-    ['--host', '127.0.0.1', '--port', String(port), '--data', data, '--workers', '1'],
-    { stdio: ['ignore', 'pipe', 'pipe'] });
-  p.stdout.pipe(log);
-  p.stderr.pipe(log);
-  const url = `http://127.0.0.1:${port}`;
-  for (let i = 0; i < 200; i++) {
-    try {
-      const r = await fetch(url + '/readyz');
-      if (r.ok) return { p, url };
-    } catch (e) {
-      /* not yet */
-    }
-    if (p.exitCode !== null) break;
-    await new Promise((r) => setTimeout(r, 100));
-  }
-  p.kill('SIGKILL');
-  throw new Error('landoptd did not become ready:\n' + readFileSync(join(TMP, 'landoptd.log'), 'utf8'));
-}
-
-const { p: daemon, url } = await startDaemon();
-function stopDaemon() {
-  return new Promise((r) => {
-    if (daemon.exitCode !== null) return r();
-    const t = setTimeout(() => {
-      daemon.kill('SIGKILL');
-      r();
-    }, 20000);
-    daemon.on('exit', () => {
-      clearTimeout(t);
-      r();
-    });
-    daemon.kill('SIGTERM');
-  });
-}
-let context;
+const daemon = await startDaemon();
+const url = daemon.url;
+let browser;
 try {
-  context = await chromium.launchPersistentContext(join(TMP, 'chromium-profile'), {
-    executablePath: process.env.LANDOPT_CHROMIUM || '/usr/bin/chromium',
-    headless: true,
-    args: ['--headless', '--no-sandbox', '--disable-gpu', '--disable-quic', '--no-first-run',
-      '--disable-background-networking', '--disable-component-update', '--disable-sync'],
-    viewport: { width: 1400, height: 1000 },
-    acceptDownloads: true,
-  });
+  browser = await launchBrowser();
 } catch (e) {
-  await stopDaemon();
+  await daemon.stop();
   throw e;
 }
-const page = context.pages()[0] || (await context.newPage());
-const consoleErrors = [];
-page.on('pageerror', (e) => consoleErrors.push(String(e)));
-page.on('console', (m) => {
-  // the 422 of the invalid job is logged by Chromium itself; that is the daemon's answer
-  if (m.type() === 'error' && !/Failed to load resource/.test(m.text())) consoleErrors.push(m.text());
-});
+const { context, page, consoleErrors } = browser;
 
 // Fraction of canvas pixels that are not background (the stick figure has ink on it).
 async function canvasInk(sel) {
@@ -276,8 +181,6 @@ try {
   });
 } finally {
   await context.close();
-  await stopDaemon();
+  await daemon.stop();
 }
-console.log(`screenshots in ${TMP}`);
-console.log(`${passed} passed, ${failed} failed`);
-process.exit(failed ? 1 : 0);
+finish();
