@@ -65,6 +65,7 @@ static int coord_index_any(const char *name)
 {
     int i = lo_coord_index(name);
     if (i >= 0) return i;
+    if (!strncmp(name, "q/", 2)) return lo_coord_index(name + 2); /* a landopt result's column */
     if (!strcmp(name, "pelvis_tx")) return LO_Q_TRUNK_TX;
     if (!strcmp(name, "pelvis_ty")) return LO_Q_TRUNK_TY;
     if (!strcmp(name, "pelvis_tilt")) return LO_Q_TRUNK_TILT;
@@ -526,8 +527,8 @@ static int map_header(char **fields, int nf, int line, int ignore_opensim, const
     for (int j = 1; j < nf; j++) {
         int c = coord_index_any(fields[j]);
         if (c < 0) {
-            if (ignore_opensim && opensim_out_of_plane(fields[j])) {
-                cols[j] = -2;
+            if ((ignore_opensim && opensim_out_of_plane(fields[j])) || strchr(fields[j], '/')) {
+                cols[j] = -2; /* out of plane, or another series of a landopt result */
                 continue;
             }
             return lo_error_set(err, LO_EINVAL, pointer,
@@ -638,8 +639,9 @@ int lo_tracking_parse_csv(const char *text, size_t len, int angle_unit_deg, cons
         }
     }
     /* names[] point into buf, which read_rows reuses: copy them first */
-    char namebuf[LO_TRACKING_MAX_COLUMNS + 1][48];
+    char(*namebuf)[48] = malloc((LO_TRACKING_MAX_COLUMNS + 1) * sizeof *namebuf);
     const char *cnames[LO_TRACKING_MAX_COLUMNS + 1];
+    if (!rc && !namebuf) rc = lo_error_set(err, LO_ENOMEM, pointer, "out of memory");
     for (int j = 0; !rc && j < nf; j++) {
         snprintf(namebuf[j], sizeof namebuf[j], "%s", names[j]);
         cnames[j] = namebuf[j];
@@ -647,6 +649,7 @@ int lo_tracking_parse_csv(const char *text, size_t len, int angle_unit_deg, cons
     if (!rc)
         rc = read_rows(&r, buf, delim, nf, cols, scale, cnames, pointer, max_samples, "csv", out,
                        err);
+    free(namebuf);
     free(buf);
     free(units);
     return rc;
@@ -701,8 +704,9 @@ int lo_tracking_parse_mot(const char *text, size_t len, const char *pointer, int
     char *fields[LO_TRACKING_MAX_COLUMNS + 1];
     int cols[LO_TRACKING_MAX_COLUMNS + 1], nf = 0;
     double scale[LO_TRACKING_MAX_COLUMNS + 1];
-    char namebuf[LO_TRACKING_MAX_COLUMNS + 1][48];
+    char(*namebuf)[48] = malloc((LO_TRACKING_MAX_COLUMNS + 1) * sizeof *namebuf);
     const char *cnames[LO_TRACKING_MAX_COLUMNS + 1];
+    if (!rc && !namebuf) rc = lo_error_set(err, LO_ENOMEM, pointer, "out of memory");
     if (!rc) {
         do
             n = next_line(&r, buf, LO_LINE_MAX);
@@ -729,6 +733,7 @@ int lo_tracking_parse_mot(const char *text, size_t len, const char *pointer, int
     if (!rc)
         rc = read_rows(&r, buf, strchr(text, '\t') ? '\t' : ' ', nf, cols, scale, cnames, pointer,
                        max_samples, "mot", out, err);
+    free(namebuf);
     free(buf);
     return rc;
 }

@@ -11,7 +11,9 @@
  * Signals are named as the model's coordinates (lo_coord_name: trunk_tx, trunk_ty, trunk_tilt,
  * hip_flexion_r, knee_angle_r, ankle_angle_r, ..., ski_r_joint1 ..), in the model's signs; OpenSim
  * .mot files may use pelvis_tx/pelvis_ty/pelvis_tilt for the trunk's three, and columns of
- * gait2392 coordinates a sagittal model does not have are ignored. Angles are stored in rad,
+ * gait2392 coordinates a sagittal model does not have are ignored. A landopt result written as
+ * CSV or .sto is tracking data too: its "q/<coord>" columns are read, its other series (names with
+ * a '/') are ignored. Angles are stored in rad,
  * positions in m, times in s. Any sampling rate, uniform or not; times must strictly increase.
  *
  * Resampling: a natural cubic spline through the samples of each signal (C2; its exact derivative

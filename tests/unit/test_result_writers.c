@@ -12,6 +12,7 @@
 #include "lo_test.h"
 #include "model.h"
 #include "result.h"
+#include "tracking.h"
 
 #define N  11
 #define PI 3.14159265358979323846
@@ -231,6 +232,34 @@ static void trajectory_reads_back_and_interpolates(void)
     json_decref(r);
 }
 
+/* A result written as CSV or .sto is tracking data: its q/ columns come back, the rest is
+ * ignored. */
+static void written_results_read_back_as_tracking_data(void)
+{
+    json_t *r = synthetic();
+    for (int f = LO_FMT_CSV; f <= LO_FMT_STO; f++) {
+        char *text;
+        size_t len;
+        ASSERT_INT_EQ(lo_result_emit(r, f, &text, &len, NULL), 0);
+        lo_tracking *tr = NULL;
+        lo_error err;
+        int rc = f == LO_FMT_CSV ? lo_tracking_parse_csv(text, len, 1, "/c", 100, &tr, &err)
+                                 : lo_tracking_parse_mot(text, len, "/c", 100, &tr, &err);
+        if (rc) fprintf(stderr, "%s\n", err.text);
+        free(text);
+        ASSERT_INT_EQ(rc, 0);
+        EXPECT_INT_EQ(tr->n, N);
+        for (int i = 0; i < LO_NQ; i++) {
+            ASSERT_TRUE(tr->v[i] != NULL);
+            double scale = i == LO_Q_HIP_R ? 1.0 : i + 1.0; /* synthetic() overrides it */
+            for (int k = 0; k < N; k++)
+                EXPECT_NEAR(tr->v[i][k], scale * lin(-0.1 + 0.03 * k), 1e-9);
+        }
+        lo_tracking_destroy(tr);
+    }
+    json_decref(r);
+}
+
 int main(void)
 {
     TEST_RUN(summary_finds_peaks_rmsd_and_posture);
@@ -238,5 +267,6 @@ int main(void)
     TEST_RUN(sto_header_is_what_opensim_reads);
     TEST_RUN(stages_get_prefixed_columns_and_bad_documents_are_refused);
     TEST_RUN(trajectory_reads_back_and_interpolates);
+    TEST_RUN(written_results_read_back_as_tracking_data);
     return TEST_DONE();
 }
