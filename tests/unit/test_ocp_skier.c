@@ -1,15 +1,17 @@
 /*
  * test_ocp_skier.c: the full 25-DOF skier (core/model.h) as a DAE through the collocation and
- * IPOPT (ocp.h, ipopt_adapter.h), on a short coarse grid: 50 ms, 8 nodes, the 50 ms of flight
- * before a touchdown (skis 0.3 m above level snow, sinking at 2 m/s), tracking a crouched
- * posture (knees 40 deg flexed) and a projectile hip path with the paper's objective
+ * IPOPT (ocp.h, ipopt_adapter.h), on a short coarse grid: 50 ms, 8 nodes, level snow, tracking a
+ * crouched posture (knees 40 deg flexed) and a hip path; two cases: the 50 ms of flight before a
+ * touchdown (skis 0.3 m above the snow, sinking at 2 m/s, projectile hip path) and a touchdown
+ * inside the window (skis 3 cm above the snow, sinking at 1 m/s) with the paper's objective
  * (tracking eq. 4 on the 9 tracked signals + effort eq. 5 with w = 10), a small xdot
  * regularisation (weight 1e-3) and its initial-hip constraint (eq. 3c). Initial guess from the data
  * as the paper builds it: q from the data, qdot = 0, low activations (0.05) and fibre lengths from
  * static muscle equilibrium.
  *
  * Checks: the solve converges (optimal or acceptable), the dynamics hold at the solution, the
- * posture is tracked within a few degrees, the initial hip equals the data, every excitation and
+ * posture is tracked within a few degrees, the snow carries the skier at the end exactly in the
+ * touchdown case, the initial hip equals the data, every excitation and
  * activation stays in [0, 1], and the row names of the diagnosis are the model's. Also prints
  * iterations and time per iteration per node (the figure bench/bench_ipopt_fd.c reports).
  */
@@ -41,7 +43,9 @@ static void crouch(double *q)
     q[LO_Q_TRUNK_TY] = 1.0;
 }
 
-static void test_skier_posture(void)
+/* height: lowest ski point above the snow at t = 0 [m]; v0: hip velocity normal to the snow
+ * [m/s]; grav: gravity in the hip data (9.81 for a projectile, 0 for a straight line). */
+static void skier_case(double height, double v0, double grav, int expect_contact)
 {
     lo_model_params mp;
     lo_model_params_default(&mp);
@@ -52,8 +56,7 @@ static void test_skier_posture(void)
     ASSERT_INT_EQ(lo_ocp_dae_from_model(m, &dae, NULL), 0);
     char name[LO_OCP_NAME_MAX];
 
-    /* the posture in flight, skis 0.3 m above the snow, sinking at 2 m/s (the 50 ms before a
-     * touchdown); the data fall as a projectile, so q(t) is consistent with gravity */
+    /* the posture with the skis `height` above the snow, sinking at v0 */
     double q[LO_NQ], qd[LO_NQ] = {0}, x0[LO_NX], xd0[LO_NX] = {0};
     crouch(q);
     ASSERT_INT_EQ(lo_model_equilibrium_state(m, q, qd, NULL, 0.05, x0), 0);
@@ -62,8 +65,7 @@ static void test_skier_posture(void)
     double low = 1e9;
     for (int c = 0; c < LO_NCONTACT; c++)
         low = fmin(low, out.contact_point[c][1]);
-    q[LO_Q_TRUNK_TY] += 0.3 - low;
-    const double v0 = -2.0, grav = 9.81;
+    q[LO_Q_TRUNK_TY] += height - low;
 
     double t[NN];
     ASSERT_INT_EQ(lo_ocp_grid_uniform(0.0, 0.05, NN, t, NULL), 0);
@@ -79,7 +81,9 @@ static void test_skier_posture(void)
     for (int s = 0; s < 9; s++) {
         sigma[s] = s < 2 ? 0.02 : 2 * DEG;
         for (int k = 0; k < NN; k++)
-            data[s * NN + k] = q[tracked[s]];
+            data[s * NN + k] =
+                q[tracked[s]] +
+                (tracked[s] == LO_Q_TRUNK_TY ? v0 * t[k] - 0.5 * grav * t[k] * t[k] : 0.0);
     }
     int act[LO_NMUS];
     for (int j = 0; j < LO_NMUS; j++)
@@ -142,14 +146,38 @@ static void test_skier_posture(void)
             EXPECT_RANGE(r.x[k * LO_NX + LO_X_A + j], -1e-6, 1 + 1e-6);
         }
     EXPECT_TRUE(r.term[0] >= 0 && r.term[1] > 0 && r.term[2] > 0);
+    /* the snow carries the skier at the end exactly when the skis have reached it */
+    ASSERT_INT_EQ(lo_model_outputs_eval(m, r.x + (NN - 1) * LO_NX, r.xdot + (NN - 1) * LO_NX, &out),
+                  0);
+    double fn = out.snow_force[0][1] + out.snow_force[1][1];
+    fprintf(stderr, "   snow normal force at t = %.3f s: %.0f N\n", t[NN - 1], fn);
+    if (expect_contact)
+        EXPECT_TRUE(fn > 100.0);
+    else
+        EXPECT_TRUE(fn < 5.0); /* the smoothed snow model pulls a little even above the snow */
     lo_ocp_result_cleanup(&r);
     free(gx), free(gu);
     lo_ocp_destroy(o);
     lo_model_destroy(m);
 }
 
+/* the 50 ms of flight before a touchdown: skis 0.3 m above the snow, sinking at 2 m/s, the hip
+ * data a projectile path */
+static void test_skier_flight(void)
+{
+    skier_case(0.3, -2.0, 9.81, 0);
+}
+
+/* a touchdown inside the window: skis 3 cm above the snow, the hip data sinking 5 cm at 1 m/s,
+ * so the skis meet the snow after about 30 ms and the snow contact must carry the skier */
+static void test_skier_touchdown(void)
+{
+    skier_case(0.03, -1.0, 0.0, 1);
+}
+
 int main(void)
 {
-    TEST_RUN(test_skier_posture);
+    TEST_RUN(test_skier_flight);
+    TEST_RUN(test_skier_touchdown);
     return TEST_DONE();
 }
