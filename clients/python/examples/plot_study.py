@@ -10,7 +10,7 @@ ACL force (baseline objective + J_acl over 50 ms after touchdown). This script
      trunk lean at the right knee's peak);
   3. draws, when matplotlib is installed (Debian: apt-get install python3-matplotlib):
        fig_acl.png          ACL force of both knees over time
-       fig_angles.png       trunk lean and hip, knee, ankle angles
+       fig_angles.png       trunk lean and hip, knee, ankle angles (dotted: the tracked data)
        fig_moments.png      hip, knee, ankle moments
        fig_activations.png  the 16 muscle activations
        fig_snow.png         snow normal and tangential forces
@@ -61,6 +61,42 @@ def groups(result, prefix, suffix):
     return out
 
 
+ANGLE_COORD = {"trunk_lean": "trunk_tilt", "hip_flexion": "hip_flexion",
+               "knee_flexion": "knee_angle", "ankle_dorsiflexion": "ankle_angle"}
+
+
+def data_angle(result, name):
+    """The tracked data of angle series `name` (angle/<signal>_deg) in the paper's convention.
+
+    data/<coord> is in model coordinates (rad); the reported angle differs from q/<coord> by a
+    sign and an offset, fitted here from the result itself and used only when the fit is exact.
+    Returns a list, or None."""
+    import math
+
+    if not (name.startswith("angle/") and name.endswith("_deg")):
+        return None
+    base, side = split_side(name[len("angle/"):-len("_deg")])
+    if base not in ANGLE_COORD:
+        return None
+    coord = ANGLE_COORD[base] + ("_" + side if side else "")
+    s = result.get("series", {})
+    y, q, d = s.get(name), s.get("q/" + coord), s.get("data/" + coord)
+    if y is None or q is None or d is None or len(y) != len(q) or len(y) < 2:
+        return None
+    x = [math.degrees(v) for v in q]
+    n = len(x)
+    mx, my = sum(x) / n, sum(y) / n
+    sxx = sum((a - mx) ** 2 for a in x)
+    if sxx == 0:
+        return None
+    k = sum((a - mx) * (b - my) for a, b in zip(x, y)) / sxx
+    b0 = my - k * mx
+    if abs(abs(k) - 1) > 1e-6 or any(abs(b - (k * a + b0)) > 1e-6 * max(1, abs(b))
+                                     for a, b in zip(x, y)):
+        return None
+    return [k * math.degrees(v) + b0 for v in d]
+
+
 def summary_table(runs):
     rows = [
         ("status", lambda r: str(r.get("status", ""))),
@@ -104,6 +140,12 @@ def plot_groups(plt, runs, title, prefix, suffix, ylabel, path, ncols=2, ylim=No
                     continue
                 ax.plot(run["time"], y, RUN_STYLE[k % 3], color=SIDE_COLOR.get(side, "k"),
                         lw=1.4, label="%s %s" % (side.upper() or key, run_name))
+        if prefix == "angle/":
+            for side, name in sides.items():
+                d = data_angle(base, name)
+                if d is not None:
+                    ax.plot(base["time"], d, ":", color=SIDE_COLOR.get(side, "k"), alpha=0.6,
+                            lw=1.2, label="data %s" % side.upper())
         ax.axvline(0.0, color="k", lw=0.6, ls=":")
         ax.axvspan(0.0, 0.05, color="orange", alpha=0.08)
         ax.set_title(key.replace("_", " "), fontsize=10)

@@ -154,6 +154,35 @@ function sideLines(runs, group, labelBase) {
   return lines;
 }
 
+// The tracking data of an angle panel in the paper's convention. The result has the tracked
+// data as data/<coord> (model coordinates, rad) and the reported angle as angle/<signal>_deg;
+// the two conventions differ by a sign and an offset (knee flexion = -knee_angle, trunk lean =
+// offset - trunk_tilt), which are fitted from q/<coord> against angle/<signal>_deg of the same
+// result and used only when the fit is exact (so a mismatch never draws a wrong curve).
+const ANGLE_COORD = { trunk_lean: 'trunk_tilt', hip_flexion: 'hip_flexion', knee_flexion: 'knee_angle', ankle_dorsiflexion: 'ankle_angle' };
+function dataAngle(result, angleName) {
+  const m = /^angle\/(.*?)(?:_(r|l))?_deg$/.exec(angleName);
+  const s = result.series || {};
+  if (!m || !ANGLE_COORD[m[1]]) return null;
+  const coord = ANGLE_COORD[m[1]] + (m[2] ? '_' + m[2] : '');
+  const y = s[angleName], q = s['q/' + coord], d = s['data/' + coord];
+  if (!y || !q || !d || y.length !== q.length || y.length < 2) return null;
+  const deg = 180 / Math.PI;
+  const x = q.map((v) => v * deg);
+  const n = x.length;
+  const mx = x.reduce((a, b) => a + b, 0) / n, my = y.reduce((a, b) => a + b, 0) / n;
+  let sxx = 0, sxy = 0;
+  for (let i = 0; i < n; i++) {
+    sxx += (x[i] - mx) ** 2;
+    sxy += (x[i] - mx) * (y[i] - my);
+  }
+  if (sxx === 0) return null;
+  const k = sxy / sxx, b = my - k * mx;
+  if (Math.abs(Math.abs(k) - 1) > 1e-6) return null;
+  for (let i = 0; i < n; i++) if (Math.abs(y[i] - (k * x[i] + b)) > 1e-6 * Math.max(1, Math.abs(y[i]))) return null;
+  return d.map((v) => (v == null ? null : k * v * deg + b));
+}
+
 function section(parent, id, title, note) {
   const s = document.createElement('section');
   s.className = 'figure';
@@ -210,13 +239,14 @@ function drawFigures(parent, runs) {
   );
 
   // Fig.: trunk lean and joint angles.
-  g = section(parent, 'fig-angles', 'Trunk lean and joint angles', 'Paper convention: trunk lean to the vertical, hip and knee flexion, ankle dorsiflexion positive.');
-  for (const [key] of groupSeries(base, 'angle/', /_deg$/)) {
-    add(
-      makePanel(g, prettyName(key), 'angle [deg]',
-        sideLines(runs, (run) => groupSeries(run.result, 'angle/', /_deg$/).get(key), prettyName(key)),
-        { aclWindow: win }),
-    );
+  g = section(parent, 'fig-angles', 'Trunk lean and joint angles', 'Paper convention: trunk lean to the vertical, hip and knee flexion, ankle dorsiflexion positive; dotted: the tracked data.');
+  for (const [key, sides] of groupSeries(base, 'angle/', /_deg$/)) {
+    const lines = sideLines(runs, (run) => groupSeries(run.result, 'angle/', /_deg$/).get(key), prettyName(key));
+    for (const side of Object.keys(sides)) {
+      const d = dataAngle(base, sides[side]);
+      if (d) lines.push({ label: side === 'value' ? 'data' : `data ${side.toUpperCase()}`, t: base.time, y: d, color: (SIDE_COLOR[side] || '#2ca02c') + '88', dash: [2, 3] });
+    }
+    add(makePanel(g, prettyName(key), 'angle [deg]', lines, { aclWindow: win }));
   }
 
   // Fig.: joint moments.
