@@ -22,7 +22,8 @@
  *             start: a result's series interpolated linearly onto this grid.
  * A study solves w = 0 and then w = weights.acl, the second warm-started from the first and
  * holding its first-node posture; a sweep does the same through its list of weights, each stage
- * starting from its neighbour. A stage that ends neither optimal nor acceptable ends the job.
+ * starting from its neighbour. A stage that is cancelled, failed or infeasible ends the job; one
+ * that stopped at a limit (not_converged) is reported and the next stage starts from it.
  *
  * Post-processing per node: states and controls, muscle forces, net joint moments from inverse
  * dynamics in the paper's signs per kg body mass, snow forces per ski and total in BW (body mass
@@ -797,7 +798,9 @@ int lo_job_run(const lo_job *job, const lo_run_hooks *hooks, json_t **result, lo
         if (rc) break;
         if (rc_.cancelled) r.status = LO_OCP_CANCELLED;
         json_array_append_new(stages, stage_document(&s, &r, rc_.stage, job->sweep[k]));
-        if (!ok_status(r.status)) break;
+        /* a stage that stopped at a limit (not_converged) still gives a usable start for the
+         * next; cancelled, failed or infeasible end the job */
+        if (!ok_status(r.status) && r.status != LO_OCP_NOT_CONVERGED) break;
     }
     lo_ocp_result_cleanup(&r);
     skier_cleanup(&s);
