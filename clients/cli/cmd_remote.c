@@ -314,8 +314,8 @@ int lo_cmd_submit(int argc, char **argv)
             return LO_EXIT_USAGE;
         }
     }
-    if (!file && !reference) {
-        fprintf(stderr, "landopt submit: give a job file or --reference\n");
+    if (!file && !reference && !tracking && !(process && !strcmp(process, "selftest"))) {
+        fprintf(stderr, "landopt submit: give a job file, --tracking FILE or --reference\n");
         return lo_submit_usage(stderr);
     }
     lo_http_client c;

@@ -4,7 +4,7 @@
 # Starts landoptd (no tokens, loopback, a temp data dir, one worker) on a free port, then:
 #   submit (selftest) -> wait (plain progress lines, exit 0) -> status --json -> results in
 #   JSON, CSV and .sto -> list (--status, --json); an invalid job (exit 3, the JSON pointer in
-#   the message); submit --reference + cancel -> wait exits 4; the progress bar on a terminal
+#   the message); --tracking with a .mot file (accepted) and a malformed CSV (exit 3); submit --reference + cancel -> wait exits 4; the progress bar on a terminal
 #   (script(1) gives wait a tty); an unreachable daemon (exit 5). Then a second daemon with a
 #   tokens file: no token and a wrong token exit 6, the right token works.
 # Prints "N passed, N failed" and exits non-zero when a check failed.
@@ -113,6 +113,16 @@ check "an invalid job exits 3" expect_rc 3 $rc
 check "the error names the field's JSON pointer" grep -q "/inputs/grid/nodes" "$tmp/bad.err"
 "$landopt" status no-such-job >/dev/null 2>&1
 check "status of an unknown job exits 3" expect_rc 3 $?
+
+# ---- --tracking FILE: the file goes inline with its format from the extension
+tj=$("$landopt" submit --process track --tracking "$LANDOPT_SOURCE_DIR/data/reference_landing.mot" --nodes 12 2>"$tmp/mot.err")
+check "submit --tracking FILE.mot is accepted" test -n "$tj"
+[[ -n $tj ]] && "$landopt" cancel "$tj" >/dev/null 2>&1
+printf 'time,hip_flexion_r\ns,deg\n0,abc\n' >"$tmp/bad.csv"
+"$landopt" submit --process track --tracking "$tmp/bad.csv" >/dev/null 2>"$tmp/badcsv.err"
+rc=$?
+check "a malformed tracking CSV exits 3" expect_rc 3 $rc
+check "its error points into /inputs/tracking" grep -q "/inputs/tracking" "$tmp/badcsv.err"
 
 # ---- cancel a running study -> wait exits 4
 study=$("$landopt" submit --reference 2>/dev/null)
