@@ -370,6 +370,17 @@ int lo_result_summarize(json_t *result, lo_error *err)
             set_at(mo, joints[j], series_of(result, nm), kr);
         }
         json_object_set_new(at, "moments_nm_per_kg", mo);
+        /* muscle forces and activations at that instant (section 2.5) */
+        json_t *mf = json_object(), *ac = json_object();
+        for (int j = 0; j < LO_NMUS; j++) {
+            char nm[80];
+            snprintf(nm, sizeof nm, "muscle_force/%s", lo_muscle_name(j));
+            set_at(mf, lo_muscle_name(j), series_of(result, nm), kr);
+            snprintf(nm, sizeof nm, "a/%s", lo_muscle_name(j));
+            set_at(ac, lo_muscle_name(j), series_of(result, nm), kr);
+        }
+        json_object_set_new(at, "muscle_force_n", mf);
+        json_object_set_new(at, "activation", ac);
         json_object_set_new(s, "at_peak_acl_r", at);
     }
     const json_t *solver = json_object_get(result, "solver");

@@ -116,6 +116,9 @@ static void summary_finds_peaks_rmsd_and_posture(void)
     EXPECT_NEAR(
         json_number_value(json_object_get(json_object_get(at, "moments_nm_per_kg"), "knee_r")),
         1.62, 1e-12);
+    /* a/<muscle> of synthetic() is (index + 1) (0.2 + t) at t = 0.02 */
+    EXPECT_NEAR(json_number_value(json_object_get(json_object_get(at, "activation"), "vasti_r")),
+                (LO_X_A + LO_M_VASTI_R + 1.0) * 0.22, 1e-12);
     EXPECT_INT_EQ(json_integer_value(json_object_get(s, "iterations")), 42);
     EXPECT_NEAR(json_number_value(json_object_get(s, "solve_seconds")), 1.5, 0);
     json_decref(r);
