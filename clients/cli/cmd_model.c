@@ -78,6 +78,21 @@ static int print_json(json_t *doc, int precision)
     return rc == 0 && fflush(stdout) == 0 ? LO_EXIT_OK : LO_EXIT_INTERNAL;
 }
 
+/* JSON pointer "/<section>[/<key>]" with RFC 6901 escaping of the key. */
+static void state_pointer(const char *section, const char *key, char *buf, size_t n)
+{
+    size_t k = (size_t)snprintf(buf, n, "/%s", section);
+    if (key && k + 1 < n) buf[k++] = '/';
+    for (const char *c = key; c && *c && k + 2 < n && k < 200; c++) {
+        if (*c == '~' || *c == '/') {
+            buf[k++] = '~';
+            buf[k++] = *c == '~' ? '0' : '1';
+        } else
+            buf[k++] = *c;
+    }
+    if (k < n) buf[k] = 0;
+}
+
 /* Reads section name of the state document into vals (by coordinate, muscle or state names);
  * set[i] = 1 for each entry given. */
 static int read_section(const json_t *doc, const char *section, int n,
@@ -94,7 +109,7 @@ static int read_section(const json_t *doc, const char *section, int n,
     json_object_foreach((json_t *)obj, key, v)
     {
         int i = index_of(key);
-        snprintf(ptr, sizeof ptr, "/%s/%.200s", section, key);
+        state_pointer(section, key, ptr, sizeof ptr);
         if (i < 0 || i >= n)
             return lo_error_set(err, LO_EINVAL, ptr,
                                 "unknown name \"%.100s\" in %s (see `landopt "
@@ -115,6 +130,28 @@ static int state_index(const char *name)
     return -1;
 }
 
+/* The state document is an object of known sections only. */
+static int check_sections(const json_t *doc, lo_error *err)
+{
+    static const char *sections[] = {"q", "qdot", "a", "lce", "xdot", "u"};
+    if (!json_is_object(doc)) return lo_error_set(err, LO_EINVAL, "", "a state must be an object");
+    const char *key;
+    const json_t *v;
+    json_object_foreach((json_t *)doc, key, v)
+    {
+        int known = 0;
+        for (int s = 0; s < 6; s++)
+            known |= !strcmp(key, sections[s]);
+        if (!known) {
+            char ptr[LO_ERROR_POINTER_MAX];
+            state_pointer(key, NULL, ptr, sizeof ptr);
+            return lo_error_set(err, LO_EINVAL, ptr,
+                                "unknown section; known: q, qdot, a, lce, xdot, u");
+        }
+    }
+    return 0;
+}
+
 static int read_state(const char *path, lo_model *m, double *x, double *xdot, double *u,
                       lo_error *err)
 {
@@ -130,24 +167,7 @@ static int read_state(const char *path, lo_model *m, double *x, double *xdot, do
     if (!doc)
         return lo_error_set(err, LO_EPARSE, "", "state file %s, line %d column %d: %s", path,
                             jerr.line, jerr.column, jerr.text);
-    int rc = 0;
-    if (!json_is_object(doc)) rc = lo_error_set(err, LO_EINVAL, "", "a state must be an object");
-    const char *key;
-    json_t *v;
-    static const char *sections[] = {"q", "qdot", "a", "lce", "xdot", "u"};
-    if (!rc) json_object_foreach(doc, key, v)
-        {
-            int known = 0;
-            for (int s = 0; s < 6; s++)
-                known |= !strcmp(key, sections[s]);
-            if (!known) {
-                char ptr[LO_ERROR_POINTER_MAX];
-                snprintf(ptr, sizeof ptr, "/%.200s", key);
-                rc = lo_error_set(err, LO_EINVAL, ptr,
-                                  "unknown section; known: q, qdot, a, lce, xdot, u");
-                break;
-            }
-        }
+    int rc = check_sections(doc, err);
     double q[LO_NQ] = {0}, qd[LO_NQ] = {0}, a[LO_NMUS] = {0}, lce[LO_NMUS] = {0};
     int lce_set[LO_NMUS] = {0};
     memset(xdot, 0, sizeof(double) * LO_NX);
