@@ -687,6 +687,17 @@ static int ok_status(int st)
     return st == LO_OCP_OPTIMAL || st == LO_OCP_ACCEPTABLE;
 }
 
+/* The job's status is its stages' worst: cancelled > failed > infeasible > not_converged >
+ * acceptable > optimal. */
+static int status_rank(const char *s)
+{
+    static const char *const order[] = {"optimal",    "acceptable", "not_converged",
+                                        "infeasible", "failed",     "cancelled"};
+    for (int k = 0; k < 6; k++)
+        if (!strcmp(s, order[k])) return k;
+    return 4;
+}
+
 static json_t *comparison(json_t *stages)
 {
     json_t *rows = json_array();
@@ -708,7 +719,7 @@ static json_t *comparison(json_t *stages)
         iters += (int)json_integer_value(json_object_get(sm, "iterations"));
         secs += json_number_value(json_object_get(sm, "solve_seconds"));
         const char *s = json_string_value(json_object_get(st, "status"));
-        if (s && strcmp(s, "optimal") && !strcmp(status, "optimal")) status = s;
+        if (s && status_rank(s) > status_rank(status)) status = s;
         json_array_append_new(rows, row);
     }
     return json_pack("{s:s,s:o,s:i,s:f}", "status", status, "stages", rows, "iterations", iters,
