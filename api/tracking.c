@@ -372,6 +372,12 @@ static int next_line(line_reader *r, char *buf, size_t size)
     return (int)len;
 }
 
+/* Spreadsheets write a UTF-8 byte-order mark before the first header. */
+static const char *skip_bom(const char *text, size_t len)
+{
+    return len >= 3 && !memcmp(text, "\xEF\xBB\xBF", 3) ? text + 3 : text;
+}
+
 static int blank(const char *s)
 {
     while (*s && isspace((unsigned char)*s))
@@ -556,7 +562,7 @@ int lo_tracking_parse_csv(const char *text, size_t len, int angle_unit_deg, cons
         free(units);
         return lo_error_set(err, LO_ENOMEM, pointer, "out of memory");
     }
-    line_reader r = {text, text + len, 0};
+    line_reader r = {skip_bom(text, len), text + len, 0};
     int n, rc = 0;
     do
         n = next_line(&r, buf, LO_LINE_MAX);
@@ -665,7 +671,7 @@ int lo_tracking_parse_mot(const char *text, size_t len, const char *pointer, int
 {
     char *buf = malloc(LO_LINE_MAX);
     if (!buf) return lo_error_set(err, LO_ENOMEM, pointer, "out of memory");
-    line_reader r = {text, text + len, 0};
+    line_reader r = {skip_bom(text, len), text + len, 0};
     int n, rc = 0, in_degrees = -1, seen_end = 0;
     while (!rc && (n = next_line(&r, buf, LO_LINE_MAX)) != -1) {
         if (n == -2) {
