@@ -34,4 +34,5 @@ int lo_cmd_wait(int argc, char **argv);    /* GET /jobs/{id}/events, polling as 
 int lo_cmd_results(int argc, char **argv); /* GET /jobs/{id}/results[?format=] */
 int lo_cmd_cancel(int argc, char **argv);  /* DELETE /jobs/{id} */
 int lo_cmd_list(int argc, char **argv);    /* GET /jobs */
+int lo_cmd_summary(int argc, char **argv); /* the comparison table of a finished job */
 #endif

@@ -9,6 +9,8 @@
  *   results JOB [--format F]        GET /jobs/{id}/results[?format=csv|sto]
  *   cancel JOB                      DELETE /jobs/{id}
  *   list [--status S]               GET /jobs?status=S&limit=N
+ *   summary JOB                     GET /jobs/{id}/results: the comparison table (peak ACL
+ *                                   force of both knees, snow force, RMSD) per solve
  *
  * The daemon is --url or $LANDOPT_URL (default http://127.0.0.1:8080), the bearer token --token
  * or $LANDOPT_TOKEN. Exit codes (cli.h) are what CI pipelines branch on: 0 success; 1 the job
@@ -27,6 +29,7 @@
 
 #include <jansson.h>
 #include <errno.h>
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -886,4 +889,139 @@ int lo_cmd_list(int argc, char **argv)
     }
     json_decref(doc);
     return LO_EXIT_OK;
+}
+
+/* ---- summary --------------------------------------------------------------------------- */
+
+/* The rows of a result's comparison: summary.stages of a study or sweep (api/runner.c), or the
+ * single solve's own summary. Returns a new array of {name, weight, status, ...summary}. */
+static json_t *lo_summary_rows(const json_t *result)
+{
+    json_t *rows = json_array();
+    const json_t *sm = json_object_get(result, "summary");
+    const json_t *stages = json_object_get(sm, "stages");
+    if (json_is_array(stages) && json_array_size(stages)) {
+        size_t i;
+        json_t *st;
+        json_array_foreach(stages, i, st) json_array_append(rows, st);
+        return rows;
+    }
+    json_t *row = json_is_object(sm) ? json_deep_copy(sm) : json_object();
+    json_object_set_new(row, "name", json_string(lo_str(result, "process", "result")));
+    if (!json_object_get(row, "status"))
+        json_object_set_new(row, "status", json_string(lo_str(result, "status", "?")));
+    json_array_append_new(rows, row);
+    return rows;
+}
+
+/* A number at a path of up to two keys, or NAN. */
+static double lo_num2(const json_t *o, const char *a, const char *b)
+{
+    const json_t *v = json_object_get(o, a);
+    if (b) v = json_object_get(v, b);
+    return json_is_number(v) ? json_number_value(v) : NAN;
+}
+
+static void lo_summary_row(const json_t *rows, const char *label, const char *a, const char *b,
+                           double scale, int decimals, int change)
+{
+    size_t n = json_array_size(rows);
+    int any = 0;
+    for (size_t i = 0; i < n; i++)
+        any |= !isnan(lo_num2(json_array_get(rows, i), a, b));
+    if (!any) return;
+    printf("%-30s", label);
+    for (size_t i = 0; i < n; i++) {
+        double v = lo_num2(json_array_get(rows, i), a, b) * scale;
+        if (isnan(v))
+            printf(" %14s", "-");
+        else
+            printf(" %14.*f", decimals, v);
+    }
+    if (change && n == 2) { /* the paper's comparison: ACL-minimised against the baseline */
+        double v0 = lo_num2(json_array_get(rows, 0), a, b);
+        double v1 = lo_num2(json_array_get(rows, 1), a, b);
+        if (!isnan(v0) && !isnan(v1) && fabs(v0) > 1e-12)
+            printf(" %+13.0f%%", 100.0 * (v1 - v0) / fabs(v0));
+    }
+    putchar('\n');
+}
+
+int lo_cmd_summary(int argc, char **argv)
+{
+    lo_remote_opts o = {0};
+    const char *job = NULL;
+    for (int i = 1; i < argc; i++) {
+        int k = lo_remote_common_opt(argc, argv, &i, &o);
+        if (k < 0) return LO_EXIT_USAGE;
+        if (k) continue;
+        if (!strcmp(argv[i], "--help") || !strcmp(argv[i], "-h")) {
+            printf("usage: landopt summary JOB [options]\n"
+                   "Prints the comparison table of a finished job: per solve (a study's baseline\n"
+                   "and ACL-minimised stages, a sweep's weights) the peak ACL force of both knees\n"
+                   "and when, the peak snow force, iterations, solve time and tracking RMSD; for\n"
+                   "two solves also the change from the first to the second.\n%s",
+                   lo_remote_common_help);
+            return LO_EXIT_OK;
+        }
+        if (argv[i][0] == '-' || job) {
+            fprintf(stderr, "landopt summary: unexpected argument %s\n", argv[i]);
+            return LO_EXIT_USAGE;
+        }
+        job = argv[i];
+    }
+    if (!job) {
+        fprintf(stderr, "usage: landopt summary JOB [--json] [--url URL] [--token TOKEN]\n");
+        return LO_EXIT_USAGE;
+    }
+    lo_http_client c;
+    int code = lo_remote_client(&o, &c);
+    if (code) return code;
+    char path[720];
+    if ((code = lo_remote_job_path(job, "/results", path, sizeof path))) return code;
+    json_t *result = NULL;
+    if ((code = lo_remote_get_json(&c, path, "summary", &result))) return code;
+    json_t *rows = lo_summary_rows(result);
+    size_t n = json_array_size(rows);
+    if (o.json) {
+        json_t *doc = json_pack("{s:s,s:s,s:O}", "jobID", job, "status",
+                                lo_str(result, "status", "?"), "solves", rows);
+        lo_remote_print_json(doc);
+        json_decref(doc);
+    } else {
+        printf("%-30s", "");
+        for (size_t i = 0; i < n; i++)
+            printf(" %14.14s", lo_str(json_array_get(rows, i), "name", "?"));
+        if (n == 2) printf(" %14s", "change");
+        putchar('\n');
+        printf("%-30s", "status");
+        for (size_t i = 0; i < n; i++)
+            printf(" %14.14s", lo_str(json_array_get(rows, i), "status", "?"));
+        putchar('\n');
+        lo_summary_row(rows, "ACL weight w", "weight", NULL, 1, 2, 0);
+        lo_summary_row(rows, "peak ACL force right [BW]", "peak_acl_bw", "r", 1, 3, 1);
+        lo_summary_row(rows, "  at [ms]", "peak_acl_time_s", "r", 1000, 0, 0);
+        lo_summary_row(rows, "peak ACL force left [BW]", "peak_acl_bw", "l", 1, 3, 1);
+        lo_summary_row(rows, "  at [ms]", "peak_acl_time_s", "l", 1000, 0, 0);
+        lo_summary_row(rows, "peak snow force [BW]", "peak_grf_bw", NULL, 1, 2, 1);
+        lo_summary_row(rows, "  at [ms]", "peak_grf_time_s", NULL, 1000, 0, 0);
+        lo_summary_row(rows, "IPOPT iterations", "iterations", NULL, 1, 0, 0);
+        lo_summary_row(rows, "solve time [s]", "solve_seconds", NULL, 1, 1, 0);
+        const json_t *rmsd = json_object_get(json_array_get(rows, 0), "rmsd_deg");
+        const char *key;
+        const json_t *v;
+        json_object_foreach((json_t *)rmsd, key, v)
+        {
+            char label[80];
+            snprintf(label, sizeof label, "RMSD %.50s [deg]", key);
+            lo_summary_row(rows, label, "rmsd_deg", key, 1, 2, 0);
+        }
+    }
+    const char *st = lo_str(result, "status", "");
+    code = (!strcmp(st, "optimal") || !strcmp(st, "acceptable")) ? LO_EXIT_OK
+           : !strcmp(st, "cancelled")                            ? LO_EXIT_CANCELLED
+                                                                 : LO_EXIT_FAILED;
+    json_decref(rows);
+    json_decref(result);
+    return code;
 }

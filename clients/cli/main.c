@@ -20,6 +20,7 @@ static const lo_cli_command commands[] = {
     {"results", "download a result: `results JOB [--format csv|sto] [-o FILE]`", lo_cmd_results},
     {"cancel", "dismiss a queued or running job: `cancel JOB`", lo_cmd_cancel},
     {"list", "list the daemon's jobs: `list [--status S]`", lo_cmd_list},
+    {"summary", "a finished job's comparison table (peak ACL force...): `summary JOB`", lo_cmd_summary},
 };
 static const int ncommands = (int)(sizeof commands / sizeof commands[0]);
 

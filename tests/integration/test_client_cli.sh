@@ -3,7 +3,7 @@
 #
 # Starts landoptd (no tokens, loopback, a temp data dir, one worker) on a free port, then:
 #   submit (selftest) -> wait (plain progress lines, exit 0) -> status --json -> results in
-#   JSON, CSV and .sto -> list (--status, --json); an invalid job (exit 3, the JSON pointer in
+#   JSON, CSV and .sto -> summary (text, --json) -> list (--status, --json); an invalid job (exit 3, the JSON pointer in
 #   the message); --tracking with a .mot file (accepted) and a malformed CSV (exit 3); submit --reference + cancel -> wait exits 4; the progress bar on a terminal
 #   (script(1) gives wait a tty); an unreachable daemon (exit 5). Then a second daemon with a
 #   tokens file: no token and a wrong token exit 6, the right token works.
@@ -98,6 +98,9 @@ check "results --format sto is an OpenSim storage file" bash -c "grep -q '^endhe
 check "results rejects an unknown format (usage, exit 2)" \
   bash -c "'$landopt' results '$job' --format xml 2>/dev/null; test \$? -eq 2"
 
+check "summary of the selftest exits 0 with its status" bash -c "'$landopt' summary '$job' | grep -q '^status .*optimal'"
+check "summary --json lists the solves" bash -c \
+  "'$landopt' summary '$job' --json | python3 -c 'import json,sys; d=json.load(sys.stdin); assert d[\"solves\"][0][\"status\"]==\"optimal\", d'"
 check "list shows the job" bash -c "'$landopt' list | grep -q '$job'"
 check "list --status successful --json holds the job" bash -c \
   "'$landopt' list --status successful --json | python3 -c 'import json,sys; d=json.load(sys.stdin); assert any(j[\"jobID\"]==\"$job\" for j in d[\"jobs\"])'"
