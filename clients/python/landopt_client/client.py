@@ -17,6 +17,7 @@ A job's status is one of ``accepted``, ``running``, ``successful``, ``failed``, 
 the last three are final.
 """
 
+import http.client
 import json
 import os
 import socket
@@ -251,6 +252,8 @@ class Client:
                         return
                     raise Unreachable("no event or keep-alive from %s for %.0f s"
                                       % (self.url, read_timeout)) from None
+                except http.client.IncompleteRead:
+                    return  # the server closed the stream mid-chunk: the caller re-checks
                 except (ConnectionError, OSError) as e:
                     raise Unreachable("the event stream broke: %s" % e) from None
                 if not line:
