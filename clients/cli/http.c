@@ -332,6 +332,10 @@ int lo_http_sse(const lo_http_client *c, const char *path, lo_sse_handler on_eve
     curl_easy_setopt(h, CURLOPT_WRITEDATA, &s);
     curl_easy_setopt(h, CURLOPT_NOSIGNAL, 1L);
     curl_easy_setopt(h, CURLOPT_CONNECTTIMEOUT_MS, (long)(c->connect_timeout_s * 1000));
+    /* the daemon sends a heartbeat comment every few seconds: two quiet minutes mean a dead
+     * stream, which the caller replaces by re-checking the job */
+    curl_easy_setopt(h, CURLOPT_LOW_SPEED_LIMIT, 1L);
+    curl_easy_setopt(h, CURLOPT_LOW_SPEED_TIME, 120L);
     curl_easy_setopt(h, CURLOPT_NOPROGRESS, 0L);
     curl_easy_setopt(h, CURLOPT_XFERINFOFUNCTION, lo_sse_progress);
     curl_easy_setopt(h, CURLOPT_XFERINFODATA, &s);
@@ -346,7 +350,8 @@ int lo_http_sse(const lo_http_client *c, const char *path, lo_sse_handler on_eve
         return lo_error_set(err, LO_ELIMIT, "", "an event from %s exceeded %ld bytes", url,
                             LO_SSE_EVENT_MAX);
     if (s.stopped || rc == CURLE_OK || rc == CURLE_ABORTED_BY_CALLBACK) return 0;
-    if (rc == CURLE_PARTIAL_FILE || rc == CURLE_RECV_ERROR || rc == CURLE_GOT_NOTHING) {
+    if (rc == CURLE_PARTIAL_FILE || rc == CURLE_RECV_ERROR || rc == CURLE_GOT_NOTHING ||
+        rc == CURLE_OPERATION_TIMEDOUT) {
         /* the server closed a chunked stream abruptly: the caller re-checks the job */
         return s.status ? 0 : lo_http_transport_error(rc, c->base, errbuf, err);
     }

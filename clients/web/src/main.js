@@ -42,3 +42,15 @@ window.addEventListener('DOMContentLoaded', () => {
   initHealth();
   route();
 });
+
+// Plots take their width when drawn: follow the window (debounced).
+let resizeTimer = null;
+window.addEventListener('resize', () => {
+  clearTimeout(resizeTimer);
+  resizeTimer = setTimeout(() => {
+    for (const p of page.plots) {
+      const box = p.root && p.root.parentElement;
+      if (box && box.clientWidth) p.setSize({ width: Math.max(240, Math.floor(box.clientWidth)), height: p.height });
+    }
+  }, 150);
+});
