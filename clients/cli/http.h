@@ -55,8 +55,9 @@ typedef int (*lo_sse_handler)(void *ctx, const char *event, const char *data);
 
 /* Follows an SSE stream at path until the server closes it, the handler returns nonzero, or
  * deadline_s (seconds from now, 0 = none) passes. *http_status receives the HTTP status (non-200
- * means the stream was refused; no events are delivered then). Returns 0 when the stream ended in
- * one of those ways, LO_EIO when the server could not be reached or the connection broke. */
+ * means the stream was refused; no events are delivered then). A stream silent for 120 s (no
+ * event, no heartbeat) or cut off by the server counts as ended. Returns 0 when the stream ended
+ * in one of those ways, LO_EIO when the server could not be reached. */
 int lo_http_sse(const lo_http_client *c, const char *path, lo_sse_handler on_event, void *ctx,
                 double deadline_s, long *http_status, lo_error *err);
 
