@@ -105,13 +105,16 @@ int main(int argc, char **argv)
 
     srv.events = lo_events_create();
     srv.metrics = lo_metrics_create();
-    lo_pool_config pc = {srv.cfg.workers,
-                         srv.cfg.job_memory_mb,
-                         srv.cfg.max_wall_s,
-                         srv.cfg.kill_grace_s,
-                         srv.cfg.progress_store_s,
-                         srv.cfg.max_result_bytes,
-                         srv.limits};
+    lo_pool_config pc;
+    memset(&pc, 0, sizeof pc);
+    pc.workers = srv.cfg.workers;
+    pc.memory_mb = srv.cfg.job_memory_mb;
+    pc.nice = srv.cfg.job_nice;
+    pc.max_wall_s = srv.cfg.max_wall_s;
+    pc.kill_grace_s = srv.cfg.kill_grace_s;
+    pc.progress_store_s = srv.cfg.progress_store_s;
+    pc.max_result_bytes = srv.cfg.max_result_bytes;
+    pc.limits = srv.limits;
     if (!srv.events || !srv.metrics ||
         lo_pool_create(&pc, srv.engine, srv.store, srv.events, srv.metrics, &srv.pool, &err) ||
         lo_pool_start(srv.pool, &err))

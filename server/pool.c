@@ -227,6 +227,9 @@ static void lo_child_main(lo_pool *p, const lo_job *job, json_t *refs, int wfd,
         rl.rlim_cur = rl.rlim_max = (rlim_t)p->cfg.memory_mb * 1024 * 1024;
         setrlimit(RLIMIT_AS, &rl);
     }
+    if (p->cfg.nice > 0 && setpriority(PRIO_PROCESS, 0, p->cfg.nice) != 0) {
+        /* not fatal: the solve runs at the daemon's priority */
+    }
     lo_child_ctx ctx = {wfd, cancel, refs};
     lo_run_hooks hooks = {&ctx, lo_child_progress, lo_child_cancelled, lo_child_resolve};
     json_t *result = NULL;

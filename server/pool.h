@@ -24,6 +24,7 @@ typedef struct lo_pool lo_pool;
 typedef struct lo_pool_config {
     int workers;             /* solves at once */
     long memory_mb;          /* RLIMIT_AS per solve [MiB], 0 = none */
+    int nice;                /* niceness of a solve (0 = the daemon's) */
     double max_wall_s;       /* wall time per job [s] */
     double kill_grace_s;     /* cancel -> SIGKILL [s] */
     double progress_store_s; /* progress to the store at most every [s] */

@@ -53,6 +53,8 @@ static const lo_setting_def lo_settings_defs[] = {
     I(max_sweep, "64", 1, 10000, "weights", "Weights in one sweep job."),
     L(max_content_bytes, "4194304", 0, 1073741824, "bytes", "Inline tracking-file content."),
     L(job_memory_mb, "4096", 0, 1048576, "MiB", "Address space per solve (RLIMIT_AS); 0: none."),
+    I(job_nice, "10", 0, 19, "",
+      "Niceness of a solve, so HTTP requests stay fast while every worker solves."),
     I(max_queued_per_owner, "100", 1, 1000000, "jobs",
       "Queued (accepted) jobs per owner; more get 429."),
     D(retention_s, "2592000", 1, 3153600000.0, "s", "Results kept for; then 410 Gone."),

@@ -38,6 +38,7 @@ typedef struct lo_settings {
     int max_sweep;                         /* weights in a sweep */
     long max_content_bytes;                /* inline tracking-file content [bytes] */
     long job_memory_mb;                    /* address space per solve (RLIMIT_AS) [MiB], 0 = none */
+    int job_nice;                          /* scheduling niceness of a solve (0..19) */
     int max_queued_per_owner;              /* accepted, not yet running jobs per owner */
     double retention_s;                    /* results kept for [s] */
     int conn_timeout_s;                    /* idle HTTP connection timeout [s] */

@@ -31,7 +31,7 @@ def main():
         f.write("# token owner role\nalice-0123456789abcdef alice user\n"
                 "bob-0123456789abcdef00 bob user\nroot-0123456789abcdef0 root admin\n")
     d = Daemon("auth", "--workers", "1", "--tokens", tokens, "--max-queued-per-owner", "3",
-               "--cors-origins", "http://lab.example:5173").start()
+               "--cors-origins", "http://lab.example:5173", "--sse-heartbeat-s", "0.3").start()
 
     for path in ["/healthz", "/processes", "/api", "/metrics", "/processes/selftest"]:
         check(d.request("GET", path)[0] == 200, "GET %s needs no token" % path)
@@ -58,6 +58,10 @@ def main():
     # alice was served last (her long job runs), so bob's job is next, then alice's first
     pos = [d.status(j, ROOT)["queuePosition"] for j in (b1, a1, a2)]
     check(pos == [1, 2, 3], "fair order positions: bob, then alice's two (%s)" % pos)
+    st, ev = d.events(a1, ALICE, max_s=1.5)
+    beats = sum(1 for n, _ in ev if n == "heartbeat")
+    check(st == 200 and ev and ev[0][0] == "status" and ev[0][1]["status"] == "accepted" and
+          beats >= 2, "a queued job's stream: its status, then heartbeats (%d)" % beats)
     for method, path in [("GET", "/jobs/" + a1), ("GET", "/jobs/%s/results" % a1),
                          ("GET", "/jobs/%s/events" % a1), ("DELETE", "/jobs/" + a1)]:
         st, _, doc = d.json(method, path, headers=BOB)

@@ -158,17 +158,21 @@ class Daemon:
             time.sleep(0.05)
         raise RuntimeError("job %s did not finish: %s" % (job, self.status(job, headers)))
 
-    def events(self, job, headers=None, timeout=120):
-        """Reads the job's SSE stream to its end; returns [(event, data)], heartbeats as
-        ('heartbeat', None)."""
-        c = http.client.HTTPConnection("127.0.0.1", self.port, timeout=timeout)
+    def events(self, job, headers=None, timeout=120, max_s=None):
+        """Reads the job's SSE stream to its end (or for max_s seconds); returns
+        (status, [(event, data)]), heartbeats as ('heartbeat', None)."""
+        c = http.client.HTTPConnection("127.0.0.1", self.port, timeout=max_s or timeout)
         c.request("GET", "/jobs/%s/events" % job, headers=dict(headers or {}))
         r = c.getresponse()
         out, name, data = [], None, []
         if r.status != 200:
             return r.status, out
-        while True:
-            line = r.fp.readline()
+        t0 = time.time()
+        while max_s is None or time.time() - t0 < max_s:
+            try:
+                line = r.fp.readline()
+            except (socket.timeout, TimeoutError):
+                break
             if not line:
                 break
             line = line.decode().rstrip("\n")
