@@ -109,7 +109,9 @@ function makePanel(container, title, yLabel, lines, opts) {
       series: [
         o.xLabel === 'iteration'
           ? { label: 'iteration', value: (u, v) => (v == null ? '' : String(Math.round(v))) }
-          : { label: 't', value: (u, v) => (v == null ? '' : v.toFixed(3) + ' s') },
+          : o.xLabel
+            ? { label: o.xLabel, value: (u, v) => (v == null ? '' : Number(v).toPrecision(3)) }
+            : { label: 't', value: (u, v) => (v == null ? '' : v.toFixed(3) + ' s') },
         ...lines.map((l) => ({
           label: l.label,
           stroke: l.color,
@@ -317,4 +319,22 @@ function drawConvergence(container, iterations) {
       { label: 'inf_pr', t: n, y: iterations.map((r) => pos(r.inf_pr)), color: '#9467bd' },
     ],
     { noTouchdown: true, xLabel: 'iteration', height: 180, yLog: true });
+}
+
+// The paper's parameter study: peak ACL force of both knees against the ACL weight w, from a
+// sweep's (or study's) summary.stages (api/runner.c). Returns the plot, or null for fewer than
+// two weights.
+function drawSweep(parent, doc) {
+  const rows = ((doc && doc.summary && doc.summary.stages) || []).filter((r) => typeof r.weight === 'number');
+  if (rows.length < 3) return null;
+  rows.sort((a, b) => a.weight - b.weight);
+  const w = rows.map((r) => r.weight);
+  const pk = (side) => rows.map((r) => (r.peak_acl_bw && typeof r.peak_acl_bw[side] === 'number' ? r.peak_acl_bw[side] : null));
+  const g = section(parent, 'fig-sweep', 'ACL weight sweep', 'Peak ACL force of each knee against the weight w of the ACL term (the paper\'s parameter study).');
+  return makePanel(g, 'peak ACL force vs w', 'peak F_ACL [BW]',
+    [
+      { label: 'R', t: w, y: pk('r'), color: SIDE_COLOR.r },
+      { label: 'L', t: w, y: pk('l'), color: SIDE_COLOR.l },
+    ],
+    { noTouchdown: true, xLabel: 'ACL weight w', height: 240 });
 }

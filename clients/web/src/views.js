@@ -399,6 +399,7 @@ async function viewJob(root, ids) {
     if (shown || !states.every((s) => s && TERMINAL.has(s.status))) return;
     shown = true;
     const runs = [];
+    const sweepDocs = [];
     for (let k = 0; k < ids.length; k++) {
       const st = states[k];
       if (st.status === 'dismissed') continue;
@@ -406,6 +407,7 @@ async function viewJob(root, ids) {
         const doc = await api.results(st.jobID);
         const label = ids.length > 1 ? `${st.processID} ${st.jobID.slice(0, 8)}` : st.processID;
         const rs = runsOf(doc, label);
+        if (doc.summary && Array.isArray(doc.summary.stages)) sweepDocs.push(doc);
         if (!rs.length && doc.diagnosis) resultEl.insertAdjacentHTML('beforeend', `<div class="error">${esc(st.jobID)}: ${doc.diagnosis.map(esc).join('<br>')}</div>`);
         for (const r of rs) {
           if (r.result.diagnosis && r.result.diagnosis.length && r.result.status !== 'optimal')
@@ -426,6 +428,10 @@ async function viewJob(root, ids) {
       <div id="figures"></div>`;
     resultEl.appendChild(wrap);
     page.anims.push(new StickAnimation(wrap.querySelector('.stick-box'), shownRuns));
+    for (const d of sweepDocs) {
+      const p = drawSweep(wrap.querySelector('#figures'), d);
+      if (p) page.plots.push(p);
+    }
     page.plots.push(...drawFigures(wrap.querySelector('#figures'), shownRuns));
     root.dataset.figures = 'ready'; // for tests and scripts
   };
