@@ -10,9 +10,6 @@
 #include "model_json.h"
 #include "result.h"
 
-/* api/runner.c; declared here until runner.h carries it (a compatible redeclaration after). */
-int lo_runner_init(const char *model_file_or_null, lo_error *err);
-
 static lo_model_params lo_engine_params;
 static int lo_engine_have_params;
 

@@ -52,7 +52,7 @@ static void lo_log_request(lo_server *srv, const char *method, const char *url, 
     json_t *f = json_pack("{s:s, s:s, s:i, s:f}", "method", method, "path", url, "status", status,
                           "duration_ms", 1000.0 * (lo_mono() - t0));
     if (f && owner && *owner) json_object_set_new(f, "owner", json_string(owner));
-    lo_log(status >= 500 ? LO_LOG_WARN : LO_LOG_DEBUG, "request", f);
+    lo_log(status >= 500 ? LO_LOG_WARN : LO_LOG_INFO, "request", f);
 }
 
 /* ---- event streams ---- */
