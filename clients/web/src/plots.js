@@ -84,7 +84,10 @@ function makePanel(container, title, yLabel, lines, opts) {
   box.className = 'panel';
   container.appendChild(box);
   if (!lines.length) {
-    box.innerHTML = `<div class="panel-empty">${title}: not in this result</div>`;
+    const empty = document.createElement('div');
+    empty.className = 'panel-empty';
+    empty.textContent = `${title}: not in this result`;
+    box.appendChild(empty);
     return null;
   }
   let data;

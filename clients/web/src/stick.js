@@ -63,7 +63,7 @@ class StickAnimation {
       </div>
       <canvas class="stick" width="900" height="420"></canvas>
       <div class="stick-legend">${this.runs
-        .map((r, k) => `<span style="color:${RUN_COLORS[k % 2].body}">&#9644; ${r.label}</span>`)
+        .map((r, k) => `<span style="color:${RUN_COLORS[k % 2].body}">&#9644; ${esc(r.label)}</span>`)
         .join(' ')}</div>`;
     this.canvas = container.querySelector('canvas');
     this.btn = container.querySelector('.play');
