@@ -16,9 +16,9 @@
  * or $LANDOPT_TOKEN. Exit codes (cli.h) are what CI pipelines branch on: 0 success; 1 the job
  * failed, or finished with a result whose status is not optimal/acceptable (resultStatus in the
  * status document), or `wait` gave up at --timeout; 3 the daemon rejected the job or id
- * (400/404/413/422); 4 the job was cancelled (dismissed); 5 the daemon could not be reached; 6 the
- * token was refused (401/403); 7 anything else. Errors are printed from the daemon's problem+json
- * document (title, detail, and the JSON pointer to the offending field).
+ * (400/404/409/413/422); 4 the job was cancelled (dismissed); 5 the daemon could not be reached; 6
+ * the token was refused (401/403); 7 anything else. Errors are printed from the daemon's
+ * problem+json document (title, detail, and the JSON pointer to the offending field).
  *
  * Output: human text by default; with --json exactly one JSON document on stdout (the status
  * document, the job list, ...) so scripts can pipe it to jq. `wait` draws a progress bar on
@@ -95,7 +95,9 @@ static int lo_remote_exit_for_status(long status)
 {
     if (status >= 200 && status < 300) return LO_EXIT_OK;
     if (status == 401 || status == 403) return LO_EXIT_AUTH;
-    if (status == 400 || status == 404 || status == 413 || status == 422) return LO_EXIT_INVALID;
+    /* 409: the request does not fit the job's state (cancelling a finished job) */
+    if (status == 400 || status == 404 || status == 409 || status == 413 || status == 422)
+        return LO_EXIT_INVALID;
     if (status == 410) return LO_EXIT_CANCELLED;
     return LO_EXIT_INTERNAL;
 }

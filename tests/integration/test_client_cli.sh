@@ -134,6 +134,8 @@ check "submit --reference gives a job id" test -n "$study"
 check "cancel exits 0" expect_rc 0 $?
 "$landopt" wait "$study" --timeout 60 >/dev/null 2>&1
 check "wait on a cancelled job exits 4" expect_rc 4 $?
+"$landopt" cancel "$job" >/dev/null 2>"$tmp/cancel2.err"
+check "cancelling a finished job exits 3 (409)" expect_rc 3 $?
 check "status says dismissed" bash -c "'$landopt' status '$study' --json | grep -q '\"dismissed\"'"
 
 # ---- the progress bar on a terminal
