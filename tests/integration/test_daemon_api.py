@@ -9,6 +9,7 @@ tokens, a free loopback port, a data directory under $LANDOPT_TEST_TMP):
 - events: the stream of a running skier job has progress events (iteration, objective) and ends
   with the final status; a finished job's stream is its status, then the end;
 - two solves at once and a third waits (queuePosition 1), starting only after one finished;
+- a worker killed with SIGKILL: the job fails with a message naming the signal;
 - cancel: DELETE of a running job -> dismissed within seconds, its stream ends dismissed;
   DELETE of a queued job -> dismissed at once;
 - listing: status filter, limit/offset, next links that page through all jobs;
@@ -186,6 +187,21 @@ def main():
     st, _, doc = d.json("DELETE", "/jobs/" + long1)
     check(st == 409, "a second DELETE: 409")
     d.json("DELETE", "/jobs/" + long2)
+
+    # --- a solve killed from outside becomes a failed job naming the signal
+    victim = d.submit("track", slow_track(5000))
+    t0 = time.time()
+    while d.status(victim)["status"] != "running" and time.time() - t0 < 30:
+        time.sleep(0.05)
+    pids = [json.loads(l).get("pid") for l in open(d.log_path)
+            if l.startswith("{") and '"job started"' in l and victim in l]
+    if check(bool(pids), "the log names the worker process of a job"):
+        os.kill(pids[-1], signal.SIGKILL)
+        fin = d.wait(victim, timeout=30)
+        check(fin["status"] == "failed" and "SIGKILL" in fin["message"],
+              "a killed solve: failed, %r" % fin["message"])
+        st, _, doc = d.json("GET", "/readyz")
+        check(st == 200, "the daemon is still ready after a worker was killed")
 
     # --- listing and pagination
     total = d.count_jobs()

@@ -23,6 +23,20 @@ static char tokens_path[600];
 #define BOB   "Bearer bob-token-0123456789ab"
 #define ADMIN "Bearer admin-token-0123456789"
 
+/* mkdir -p of the test's scratch directory ($LANDOPT_TEST_TMP may not exist yet). */
+static void mkdirs(const char *path)
+{
+    char p[512];
+    snprintf(p, sizeof p, "%s", path);
+    for (char *s = p + 1; *s; s++)
+        if (*s == '/') {
+            *s = 0;
+            mkdir(p, 0755);
+            *s = '/';
+        }
+    mkdir(p, 0755);
+}
+
 static json_t *call(const char *method, const char *path, const char *auth, const char *body,
                     int *status, lo_response *keep)
 {
@@ -441,9 +455,13 @@ int main(void)
     const char *tmp = getenv("LANDOPT_TEST_TMP");
     char dir[512];
     snprintf(dir, sizeof dir, "%s", tmp ? tmp : "/tmp");
-    mkdir(dir, 0755);
+    mkdirs(dir);
     snprintf(tokens_path, sizeof tokens_path, "%s/tokens", dir);
     FILE *f = fopen(tokens_path, "w");
+    if (!f) {
+        fprintf(stderr, "cannot write %s\n", tokens_path);
+        return 1;
+    }
     fprintf(f, "# lab tokens\nalice-token-0123456789 alice user\nbob-token-0123456789ab bob user\n"
                "admin-token-0123456789 root admin\n");
     fclose(f);

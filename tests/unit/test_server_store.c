@@ -12,6 +12,20 @@
 #include "lo_test.h"
 #include "store.h"
 
+/* mkdir -p of the test's scratch directory ($LANDOPT_TEST_TMP may not exist yet). */
+static void mkdirs(const char *path)
+{
+    char p[512];
+    snprintf(p, sizeof p, "%s", path);
+    for (char *s = p + 1; *s; s++)
+        if (*s == '/') {
+            *s = 0;
+            mkdir(p, 0755);
+            *s = '/';
+        }
+    mkdir(p, 0755);
+}
+
 static lo_store *open_mem(void)
 {
     lo_store *st = NULL;
@@ -186,7 +200,7 @@ static void test_recover_file_store(void)
     const char *tmp = getenv("LANDOPT_TEST_TMP");
     char dir[512], path[600];
     snprintf(dir, sizeof dir, "%s", tmp ? tmp : "/tmp");
-    mkdir(dir, 0755);
+    mkdirs(dir);
     snprintf(path, sizeof path, "%s/store-%d.db", dir, (int)getpid());
     unlink(path);
     lo_store *st = NULL;
