@@ -170,7 +170,7 @@ class Daemon:
         t0 = time.time()
         while max_s is None or time.time() - t0 < max_s:
             try:
-                line = r.fp.readline()
+                line = r.readline()
             except (socket.timeout, TimeoutError):
                 break
             if not line:
