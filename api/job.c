@@ -59,8 +59,11 @@ static const lo_setting_info settings[] = {
      "w, weight of the ACL term J_acl (eq. 9); 0 in track, 1 by default in minimize_acl and "
      "study"},
     {"weights", "regularization", LO_SET_DOUBLE, OFF(w_reg), 1e-4, 0, 1e6, NULL, "",
-     "weight of w/(16 (N-1)) sum (u_i - u_{i-1})^2, smoothing the excitations (not in the "
-     "paper; keeps the problem well posed where activations do not depend on excitations)"},
+     "weight of the regularisation term of regularization_kind (not in the paper; keeps the "
+     "problem well posed where activations do not depend on excitations)"},
+    {"weights", "regularization_kind", LO_SET_ENUM, OFF(reg_kind), 0, 0, 1, "du|xdot", "",
+     "du: w/(16 (N-1)) sum of squared excitation changes between nodes; xdot: w/(82 T) integral "
+     "of the squared state derivatives (helps when the dual infeasibility stalls)"},
     {"acl", "c", LO_SET_DOUBLE, OFF(acl_c), 1000.0, 1.0, 1e6, NULL, "N",
      "normalising force c of eq. 10"},
     {"acl", "window_s", LO_SET_DOUBLE, OFF(acl_window_s), 0.05, 1e-3, 1.0, NULL, "s",

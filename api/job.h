@@ -40,7 +40,8 @@ typedef struct lo_job_settings {
     double w_tracking;       /* weight of J1 (eq. 4) [-] */
     double w_effort;         /* w_mus of J2 (eq. 5) [-] */
     double w_acl;            /* w of J_acl (eq. 9) [-] */
-    double w_reg;            /* weight of the excitation-smoothness regularisation [-] */
+    double w_reg;            /* weight of the regularisation [-] */
+    int reg_kind;            /* enum lo_reg_kind: LO_REG_DU (excitation changes) or LO_REG_XDOT */
     double acl_c;            /* c of eq. 10 [N] */
     double acl_window_s;     /* Delta t of eq. 10 [s] */
     double touchdown_s;      /* t_c of eq. 10, in the data's time [s] */

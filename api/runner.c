@@ -407,7 +407,8 @@ static int setup_skier(skier_run *s, const lo_job *job, lo_error *err)
         if (s->acl_term < 0) return s->acl_term;
     }
     if (js->w_reg > 0 && (term = lo_ocp_add_regularization(s->ocp, "regularization", js->w_reg,
-                                                           LO_REG_DU, 0, NULL, err)) < 0)
+                                                           js->reg_kind ? LO_REG_XDOT : LO_REG_DU,
+                                                           0, NULL, err)) < 0)
         return term;
     /* eq. 3c: hip position at the first node = data */
     if (js->initial_hip) {
