@@ -63,7 +63,7 @@ async function viewJobs(root) {
       <a class="button" href="#/submit">New job</a>
     </div>
     <div id="jobs-msg"></div>
-    <table class="jobs"><thead><tr><th></th><th>job</th><th>process</th><th>status</th>
+    <table class="jobs"><thead><tr><th></th><th>job</th><th>process</th><th>owner</th><th>status</th>
       <th>progress</th><th>created</th><th>message</th><th></th></tr></thead>
       <tbody id="jobs-body"></tbody></table>`;
   const body = root.querySelector('#jobs-body');
@@ -78,7 +78,7 @@ async function viewJobs(root) {
     const html = `
       <td><input type="checkbox" class="sel" aria-label="select ${esc(st.jobID)}" ${selected.has(st.jobID) ? 'checked' : ''}></td>
       <td><a href="#/job/${encodeURIComponent(st.jobID)}" class="mono">${esc(st.jobID)}</a></td>
-      <td>${esc(st.processID)}</td><td>${statusBadge(st.status)}</td>
+      <td>${esc(st.processID)}</td><td>${esc(st.owner || '')}</td><td>${statusBadge(st.status)}${st.status === 'accepted' && st.queuePosition ? ` <span class="note">#${esc(st.queuePosition)}</span>` : ''}</td>
       <td>${progressBar(st.progress, st.status)}</td><td>${fmtTime(st.created)}</td>
       <td class="msg">${esc(st.message || '')}</td>
       <td>${TERMINAL.has(st.status) ? '' : '<button type="button" class="cancel">Cancel</button>'}</td>`;
@@ -338,7 +338,7 @@ function jobHeader(st) {
   return `
     <div class="job-head">
       <h2><span class="mono">${esc(st.jobID)}</span> ${statusBadge(st.status)}</h2>
-      <div class="job-meta">process <b>${esc(st.processID)}</b> · created ${fmtTime(st.created)}${st.started ? ' · started ' + fmtTime(st.started) : ''}${st.finished ? ' · finished ' + fmtTime(st.finished) : ''}</div>
+      <div class="job-meta">process <b>${esc(st.processID)}</b>${st.owner ? ' · owner ' + esc(st.owner) : ''}${st.status === 'accepted' && st.queuePosition ? ' · queue position ' + esc(st.queuePosition) : ''} · created ${fmtTime(st.created)}${st.started ? ' · started ' + fmtTime(st.started) : ''}${st.finished ? ' · finished ' + fmtTime(st.finished) : ''}</div>
       ${progressBar(st.progress, st.status)}
       <div class="job-msg">${esc(st.message || '')}${st.iteration != null ? ` · ${esc(st.stage || '')} iteration ${st.iteration}, objective ${fmt(st.objective, 5)}, inf_pr ${typeof st.inf_pr === 'number' ? st.inf_pr.toExponential(1) : '–'}` : ''}</div>
       <div class="job-actions">
