@@ -185,7 +185,7 @@ async function viewSubmit(root) {
       <fieldset class="skier"><legend>Objective weights</legend>
         <label data-pointer="/inputs/weights/tracking">tracking <input name="w_tracking" type="number" step="any" min="0" placeholder="1"></label>
         <label data-pointer="/inputs/weights/effort">effort <input name="w_effort" type="number" step="any" min="0" placeholder="10"></label>
-        <label data-pointer="/inputs/weights/acl">ACL <input name="w_acl" type="number" step="any" min="0" placeholder="process default"></label>
+        <label data-pointer="/inputs/weights/acl">ACL <input name="w_acl" type="number" step="any" min="0" placeholder="0 / 1" title="0 in track, 1 in minimize_acl and study"></label>
       </fieldset>
       <fieldset><legend>Grid and solver</legend>
         <label data-pointer="/inputs/grid/nodes">grid nodes <input name="nodes" type="number" step="1" min="2" placeholder="60"></label>
