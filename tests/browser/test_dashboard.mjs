@@ -12,7 +12,9 @@
 //      canvas with ink on it (the coarse solve may stop at its iteration limit: its result is
 //      still drawn); the job list shows the jobs in their final states;
 //   5. two jobs side by side (#/job/A/B) draw two sets of lines;
-//   6. the CSV download arrives with a time column.
+//   6. the CSV download arrives with a time column;
+//   7. every request the page made went to the daemon (the page works offline), and no script
+//      error happened.
 // Screenshots go to $LANDOPT_TEST_TMP. Prints "N passed, N failed".
 import { readFileSync } from 'node:fs';
 import { join } from 'node:path';
@@ -32,6 +34,12 @@ try {
   throw e;
 }
 const { context, page, consoleErrors } = browser;
+// the dashboard works offline: every request goes to the daemon (no CDN, no fonts from outside)
+const foreign = [];
+page.on('request', (r) => {
+  const u = r.url();
+  if (!u.startsWith(url + '/') && !u.startsWith('blob:') && !u.startsWith('data:')) foreign.push(u);
+});
 
 // Fraction of canvas pixels that are not background (the stick figure has ink on it).
 async function canvasInk(sel) {
@@ -174,6 +182,10 @@ try {
     await download.saveAs(path);
     const head = readFileSync(path, 'utf8').split('\n')[0];
     assert(head.startsWith('time,') && head.includes('knee_r/F_acl_bw'), head.slice(0, 120));
+  });
+
+  await check('every request went to the daemon (works offline)', async () => {
+    assert(foreign.length === 0, foreign.join('\n'));
   });
 
   await check('no script errors in the page', async () => {
