@@ -1,8 +1,9 @@
 /*
  * events.c: channels of job events (see events.h). One mutex and one condition variable for the
  * whole hub: a lab daemon has tens of subscribers, and broadcast wake-ups cost microseconds.
- * Channels are freed when closed and unsubscribed, or when idle channels pile up past
- * LO_EVENTS_MAX_CHANNELS (oldest closed first).
+ * A channel is freed when it is closed (final event) and nobody listens, when its last
+ * subscriber leaves and it holds no events, or, past LO_EVENTS_MAX_CHANNELS, when it is the
+ * oldest one nobody listens to (closed ones first).
  */
 #include "events.h"
 
@@ -85,14 +86,17 @@ static lo_channel *lo_channel_get(lo_events *h, const char *id)
     for (lo_channel *c = h->head; c; c = c->next_ch)
         if (!strcmp(c->id, id)) return c;
     if (h->nchannels >= LO_EVENTS_MAX_CHANNELS) {
-        /* drop the oldest closed channel without subscribers */
-        lo_channel *victim = NULL;
-        for (lo_channel *c = h->head; c; c = c->next_ch)
-            if (c->closed && !c->subs) victim = c;
-        if (victim)
-            lo_channel_free(h, victim);
-        else
-            return NULL;
+        /* drop the oldest channel nobody listens to, a closed one first (the list is newest
+         * first, so the last match is the oldest) */
+        lo_channel *closed = NULL, *idle = NULL;
+        for (lo_channel *c = h->head; c; c = c->next_ch) {
+            if (c->subs) continue;
+            idle = c;
+            if (c->closed) closed = c;
+        }
+        lo_channel *victim = closed ? closed : idle;
+        if (!victim) return NULL;
+        lo_channel_free(h, victim);
     }
     lo_channel *c = calloc(1, sizeof *c);
     if (!c) return NULL;
@@ -157,7 +161,8 @@ void lo_events_unsubscribe(lo_events_sub *s)
     pthread_mutex_lock(&h->mu);
     s->ch->subs--;
     h->nsubs--;
-    if (s->ch->closed && !s->ch->subs) lo_channel_free(h, s->ch);
+    /* a channel nobody listens to is kept only while it holds events of a live job */
+    if (!s->ch->subs && (s->ch->closed || s->ch->next == s->ch->first)) lo_channel_free(h, s->ch);
     pthread_mutex_unlock(&h->mu);
     free(s);
 }
