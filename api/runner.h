@@ -52,7 +52,8 @@ const char *lo_job_process(const lo_job *job);
  * and resolve them; NULL-terminated array owned by job. */
 const char *const *lo_job_references(const lo_job *job);
 
-/* One progress event: an IPOPT iteration, or a stage change of a multi-solve job. */
+/* One progress event: an IPOPT iteration, or the start of a stage (also the first stage of a
+ * single-solve job), reported with iteration 0 and objective, inf_pr, inf_du NaN. */
 typedef struct lo_progress {
     const char *stage;  /* "baseline", "minimize_acl", "sweep w=0.3", ... (borrowed) */
     int stage_index, stage_count;

@@ -21,7 +21,7 @@ static void on_progress(void *ctx, const lo_progress *p)
 {
     counter *c = ctx;
     c->progress++;
-    if (p->iteration == 0) c->stages++;
+    if (p->iteration == 0 && p->objective != p->objective) c->stages++; /* stage event: NaN */
     c->last_iter = p->iteration;
     if (p->fraction < c->last_fraction) c->fraction_decreased = 1;
     c->last_fraction = p->fraction;
@@ -102,9 +102,60 @@ static void unresolved_reference_is_an_error_at_its_pointer(void)
     json_decref(doc);
 }
 
+/* The multi-stage logic on a tiny grid with few iterations (the solves stop at the limit, which
+ * must not end a study or sweep): stage names and weights, the later stages holding the first
+ * stage's posture, the ACL term only where w > 0, the comparison summary, the worst status. */
+static void study_and_sweep_chain_their_stages(void)
+{
+    json_t *doc = json_pack("{s:s,s:{s:{s:i,s:f,s:f},s:{s:i},s:{s:[f,f,f]}}}", "process", "sweep",
+                            "inputs", "grid", "nodes", 4, "t0", -0.1, "t1", 0.06, "solver",
+                            "max_iter", 2, "sweep", "weights", 0.0, 0.5, 2.0);
+    lo_job *job = NULL;
+    lo_error err;
+    int rc = lo_job_parse(NULL, doc, NULL, &job, &err);
+    if (rc) fprintf(stderr, "%s: %s\n", err.pointer, err.text);
+    ASSERT_INT_EQ(rc, 0);
+    counter c = {0};
+    c.cancel_after = -1;
+    lo_run_hooks h = {&c, on_progress, on_cancelled, on_resolve};
+    json_t *res = NULL;
+    rc = lo_job_run(job, &h, &res, &err);
+    if (rc) fprintf(stderr, "%s: %s\n", err.pointer, err.text);
+    ASSERT_INT_EQ(rc, 0);
+    EXPECT_INT_EQ(c.stages, 3);
+    EXPECT_TRUE(!c.fraction_decreased);
+    json_t *st = json_object_get(res, "stages");
+    ASSERT_INT_EQ(json_array_size(st), 3);
+    EXPECT_STR_EQ(json_string_value(json_object_get(res, "status")), "not_converged");
+    static const char *const names[] = {"w=0", "w=0.5", "w=2"};
+    json_t *q0 =
+        json_object_get(json_object_get(json_array_get(st, 0), "series"), "q/knee_angle_l");
+    for (int k = 0; k < 3; k++) {
+        json_t *sk = json_array_get(st, (size_t)k);
+        EXPECT_STR_EQ(json_string_value(json_object_get(sk, "name")), names[k]);
+        json_t *obj = json_object_get(sk, "objective");
+        /* the ACL term exists (all stages share one problem) and carries the stage's weight */
+        double acl = json_number_value(json_object_get(obj, "acl"));
+        double un = json_number_value(json_object_get(obj, "acl_unweighted"));
+        double w = json_number_value(json_object_get(sk, "weight"));
+        EXPECT_NEAR(acl, w * un, 1e-9 + 1e-6 * acl);
+        json_t *q = json_object_get(json_object_get(sk, "series"), "q/knee_angle_l");
+        if (k > 0)
+            EXPECT_NEAR(json_number_value(json_array_get(q, 0)),
+                        json_number_value(json_array_get(q0, 0)), 1e-12);
+    }
+    json_t *rows = json_object_get(json_object_get(res, "summary"), "stages");
+    EXPECT_INT_EQ(json_array_size(rows), 3);
+    EXPECT_TRUE(json_object_get(json_array_get(rows, 2), "peak_acl_bw") != NULL);
+    json_decref(res);
+    lo_job_destroy(job);
+    json_decref(doc);
+}
+
 int main(void)
 {
     TEST_RUN(selftest_runs_and_reports_progress);
     TEST_RUN(unresolved_reference_is_an_error_at_its_pointer);
+    TEST_RUN(study_and_sweep_chain_their_stages);
     return TEST_DONE();
 }
