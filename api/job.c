@@ -81,6 +81,11 @@ static const lo_setting_info settings[] = {
     {"grid", "touchdown_refine", LO_SET_DOUBLE, OFF(touchdown_refine), 1.0, 1.0, 100.0, NULL, "",
      "node density factor in [t_c - 0.01 s, t_c + max(window, 0.1 s)] relative to the rest "
      "(1: uniform grid)"},
+    {"guess", "activation", LO_SET_DOUBLE, OFF(guess_activation), 0.05, 0.0, 1.0, NULL, "",
+     "activations and excitations of the initial guess from the data (no warm start)"},
+    {"guess", "smoothing_s", LO_SET_DOUBLE, OFF(guess_smoothing_s), 0.01, 0.0, 0.1, NULL, "s",
+     "width of the Gaussian kernel smoothing the data for the guess's q and qdot (local linear "
+     "regression); 0: the interpolating spline and its derivative"},
 };
 #undef OFF
 static const int nsettings = (int)(sizeof settings / sizeof settings[0]);
@@ -597,16 +602,16 @@ static int parse_inputs(lo_job *job, const json_t *in, const lo_job_limits *lim,
             return rc;
         return parse_solver(in, &job->solver, lim, err);
     }
-    static const char *const allowed[] = {"model",      "tracking",    "sigma", "weights",
-                                          "acl",        "constraints", "grid",  "solver",
-                                          "warm_start", "sweep"};
-    if ((rc = unknown_member(in, allowed, sweep ? 10 : 9, "/inputs",
+    static const char *const allowed[] = {"model",  "tracking",    "sigma", "weights",
+                                          "acl",    "constraints", "grid",  "guess",
+                                          "solver", "warm_start",  "sweep"};
+    if ((rc = unknown_member(in, allowed, sweep ? 11 : 10, "/inputs",
                              sweep ? "a sweep job's inputs" : "a job's inputs", err)))
         return rc;
     if (!sweep && json_object_get(in, "sweep"))
         return lo_error_set(err, LO_EINVAL, "/inputs/sweep", "'sweep' belongs to sweep jobs only");
-    static const char *const groups[] = {"weights", "acl", "constraints", "grid"};
-    for (int g = 0; g < 4; g++)
+    static const char *const groups[] = {"weights", "acl", "constraints", "grid", "guess"};
+    for (int g = 0; g < 5; g++)
         if ((rc = parse_group(in, groups[g], &job->s, lim, err))) return rc;
     if (track && job->s.w_acl != 0.0)
         return lo_error_set(err, LO_EINVAL, "/inputs/weights/acl",
@@ -864,15 +869,17 @@ json_t *lo_process_describe_json_lim(const char *process_id, const lo_job_limits
                                          "coordinate of the data may be added. Defaults are "
                                          "estimates.",
                                          sig));
-        static const char *const groups[] = {"weights", "acl", "constraints", "grid"};
+        static const char *const groups[] = {"weights", "acl", "constraints", "grid", "guess"};
         static const char *const titles[] = {"Objective weights", "ACL term (eq. 10)",
-                                             "Constraints", "Time grid"};
+                                             "Constraints", "Time grid", "Initial guess"};
         static const char *const docs[] = {
             "J = w_tracking J1 + J2(w_mus) + w J_acl + regularization (eqs. 4, 5, 9, 10)",
             "normalisation c and window [t_c, t_c + window_s] of J_acl",
             "eq. 3c (initial hip position = data) and the initial posture (section 2.4)",
-            "collocation nodes between t0 and t1 (touchdown at 0)"};
-        for (int g = 0; g < 4; g++) {
+            "collocation nodes between t0 and t1 (touchdown at 0)",
+            "the start of the solve when there is no warm start: q and qdot from the smoothed "
+            "data, these activations, fibre lengths of static equilibrium"};
+        for (int g = 0; g < 5; g++) {
             json_t *props = json_object();
             for (int k = 0; k < nsettings; k++) {
                 if (strcmp(settings[k].group, groups[g])) continue;

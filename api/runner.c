@@ -16,8 +16,8 @@
  *             (eqs. 9-10, lo_knee_acl_cost over [tc, tc + window]), and a small regularisation
  *             of excitation changes between nodes (weights.regularization);
  *   guess     q and qdot from the data smoothed by Gaussian-weighted local linear regression
- *             (10 ms kernel: measured data are noisy, and an interpolating spline's derivative
- *             amplifies the noise), activations 0.05 and fibre lengths
+ *             (guess.smoothing_s, 10 ms: measured data are noisy, and an interpolating spline's
+ *             derivative amplifies the noise), activations guess.activation (0.05), fibre lengths
  *             of static equilibrium (lo_model_equilibrium_state), excitations 0.05; or a warm
  *             start: a result's series interpolated linearly onto this grid.
  * A study solves w = 0 and then w = weights.acl, the second warm-started from the first and
@@ -54,13 +54,9 @@
 #include "testproblems.h"
 
 #define LO_PI              3.14159265358979323846
-#define LO_A_GUESS         0.05 /* activation and excitation of the data guess [-] */
-#define LO_LCE_MIN         0.2  /* fibre length bounds [Lceopt] */
+#define LO_LCE_MIN         0.2 /* fibre length bounds [Lceopt] */
 #define LO_LCE_MAX         2.5
-#define LO_VERIFY_SUBSTEPS 4
-#define LO_GUESS_SMOOTH_S                                                                          \
-    0.01 /* kernel width of the data smoothing for the guess [s] */ /* forward-simulation steps    \
-                                                                       per collocation interval */
+#define LO_VERIFY_SUBSTEPS 4 /* forward-simulation steps per collocation interval */
 
 static int apply_overrides(const json_t *overrides, const char *pointer, lo_model_params *p,
                            lo_error *err)
@@ -292,9 +288,12 @@ static int guess_from_data(skier_run *s, lo_error *err)
         double q[LO_NQ], qd[LO_NQ];
         for (int i = 0; i < LO_NQ; i++) {
             q[i] = qd[i] = 0.0;
-            lo_tracking_smooth_eval(tr, i, s->t[k], LO_GUESS_SMOOTH_S, &q[i], &qd[i]);
+            if (s->job->s.guess_smoothing_s > 0)
+                lo_tracking_smooth_eval(tr, i, s->t[k], s->job->s.guess_smoothing_s, &q[i], &qd[i]);
+            else
+                lo_tracking_eval(tr, i, s->t[k], &q[i], &qd[i]);
         }
-        int rc = lo_model_equilibrium_state(s->model, q, qd, NULL, LO_A_GUESS,
+        int rc = lo_model_equilibrium_state(s->model, q, qd, NULL, s->job->s.guess_activation,
                                             s->gx + (size_t)k * LO_NX);
         if (rc)
             return lo_error_set(err, LO_EINVAL, "/inputs/tracking",
@@ -302,7 +301,7 @@ static int guess_from_data(skier_run *s, lo_error *err)
                                 "check the signals' units and signs",
                                 s->t[k], lo_error_message(rc));
         for (int j = 0; j < LO_NU; j++)
-            s->gu[(size_t)k * LO_NU + j] = LO_A_GUESS;
+            s->gu[(size_t)k * LO_NU + j] = s->job->s.guess_activation;
     }
     return 0;
 }
