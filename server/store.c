@@ -23,9 +23,20 @@
 
 const char *const lo_job_statuses[5] = {"accepted", "running", "successful", "failed", "dismissed"};
 
+#define LO_STORE_READERS 4
+
+/* One writer connection (st->mu) and LO_STORE_READERS reader connections (each with its own
+ * mutex): in WAL mode readers see the last commit and never wait for the writer's fsync, so a
+ * status request is not delayed by a job's commit. An in-memory store (tests) has no readers:
+ * its reads use the writer. */
 struct lo_store {
     sqlite3 *db;
     pthread_mutex_t mu;
+    sqlite3 *rd[LO_STORE_READERS];
+    pthread_mutex_t rmu[LO_STORE_READERS];
+    int nrd;
+    unsigned next_rd;              /* round-robin start for readers */
+    pthread_mutex_t lomu;          /* guards last_owner */
     char last_owner[LO_OWNER_MAX]; /* the owner served last, for round-robin */
 };
 
@@ -48,6 +59,11 @@ static int lo_store_fail(lo_store *st, lo_error *err, const char *what)
 {
     const char *m = st && st->db ? sqlite3_errmsg(st->db) : "no database";
     return lo_error_set(err, LO_EIO, "", "job store: %s: %s", what, m);
+}
+
+static int lo_store_fail_db(sqlite3 *db, lo_error *err, const char *what)
+{
+    return lo_error_set(err, LO_EIO, "", "job store: %s: %s", what, sqlite3_errmsg(db));
 }
 
 void lo_job_row_cleanup(lo_job_row *row)
@@ -85,6 +101,7 @@ int lo_store_open(const char *path, lo_store **out, lo_error *err)
     lo_store *st = calloc(1, sizeof *st);
     if (!st) return lo_error_set(err, LO_ENOMEM, "", "out of memory opening the job store");
     pthread_mutex_init(&st->mu, NULL);
+    pthread_mutex_init(&st->lomu, NULL);
     int flags = SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE | SQLITE_OPEN_NOMUTEX;
     if (sqlite3_open_v2(path, &st->db, flags, NULL) != SQLITE_OK) {
         int rc = lo_store_fail(st, err, path);
@@ -102,6 +119,20 @@ int lo_store_open(const char *path, lo_store **out, lo_error *err)
         lo_store_close(st);
         return rc;
     }
+    if (strcmp(path, ":memory:") != 0) {
+        for (int i = 0; i < LO_STORE_READERS; i++) {
+            sqlite3 *r = NULL;
+            if (sqlite3_open_v2(path, &r, SQLITE_OPEN_READONLY | SQLITE_OPEN_NOMUTEX, NULL) !=
+                SQLITE_OK) {
+                if (r) sqlite3_close(r);
+                break;
+            }
+            sqlite3_busy_timeout(r, 5000);
+            st->rd[st->nrd] = r;
+            pthread_mutex_init(&st->rmu[st->nrd], NULL);
+            st->nrd++;
+        }
+    }
     *out = st;
     return 0;
 }
@@ -109,9 +140,45 @@ int lo_store_open(const char *path, lo_store **out, lo_error *err)
 void lo_store_close(lo_store *st)
 {
     if (!st) return;
+    for (int i = 0; i < st->nrd; i++) {
+        sqlite3_close(st->rd[i]);
+        pthread_mutex_destroy(&st->rmu[i]);
+    }
     if (st->db) sqlite3_close(st->db);
     pthread_mutex_destroy(&st->mu);
+    pthread_mutex_destroy(&st->lomu);
     free(st);
+}
+
+/* A connection for reading, locked: a free reader if there is one, else wait for one (or the
+ * writer when there are no readers). *slot says which, for lo_rd_release. */
+static sqlite3 *lo_rd_acquire(lo_store *st, int *slot)
+{
+    if (st->nrd == 0) {
+        pthread_mutex_lock(&st->mu);
+        *slot = -1;
+        return st->db;
+    }
+    unsigned start = __atomic_fetch_add(&st->next_rd, 1, __ATOMIC_RELAXED);
+    for (int k = 0; k < st->nrd; k++) {
+        int i = (int)((start + (unsigned)k) % (unsigned)st->nrd);
+        if (pthread_mutex_trylock(&st->rmu[i]) == 0) {
+            *slot = i;
+            return st->rd[i];
+        }
+    }
+    int i = (int)(start % (unsigned)st->nrd);
+    pthread_mutex_lock(&st->rmu[i]);
+    *slot = i;
+    return st->rd[i];
+}
+
+static void lo_rd_release(lo_store *st, int slot)
+{
+    if (slot < 0)
+        pthread_mutex_unlock(&st->mu);
+    else
+        pthread_mutex_unlock(&st->rmu[slot]);
 }
 
 static int lo_exec(lo_store *st, const char *sql)
@@ -136,11 +203,16 @@ static void lo_rollback(lo_store *st)
     lo_exec(st, "ROLLBACK");
 }
 
-static sqlite3_stmt *lo_prep(lo_store *st, const char *sql)
+static sqlite3_stmt *lo_prep_db(sqlite3 *db, const char *sql)
 {
     sqlite3_stmt *s = NULL;
-    if (sqlite3_prepare_v2(st->db, sql, -1, &s, NULL) != SQLITE_OK) return NULL;
+    if (sqlite3_prepare_v2(db, sql, -1, &s, NULL) != SQLITE_OK) return NULL;
     return s;
+}
+
+static sqlite3_stmt *lo_prep(lo_store *st, const char *sql)
+{
+    return lo_prep_db(st->db, sql);
 }
 
 static void lo_col_text(sqlite3_stmt *s, int i, char *dst, size_t cap)
@@ -208,9 +280,9 @@ out:
     return rc;
 }
 
-static int lo_get_locked(lo_store *st, const char *id, int with_inputs, lo_job_row *row)
+static int lo_get_db(sqlite3 *db, const char *id, int with_inputs, lo_job_row *row)
 {
-    sqlite3_stmt *s = lo_prep(st, "SELECT " LO_ROW_COLUMNS LO_ROW_FROM "WHERE j.id = ?1");
+    sqlite3_stmt *s = lo_prep_db(db, "SELECT " LO_ROW_COLUMNS LO_ROW_FROM "WHERE j.id = ?1");
     if (!s) return -1;
     sqlite3_bind_text(s, 1, id, -1, SQLITE_TRANSIENT);
     int rc = sqlite3_step(s);
@@ -224,9 +296,15 @@ static int lo_get_locked(lo_store *st, const char *id, int with_inputs, lo_job_r
     return rc;
 }
 
-static long lo_count_queued_locked(lo_store *st, const char *owner)
+static int lo_get_locked(lo_store *st, const char *id, int with_inputs, lo_job_row *row)
 {
-    sqlite3_stmt *s = lo_prep(st, "SELECT COUNT(*) FROM jobs WHERE status='accepted' AND owner=?1");
+    return lo_get_db(st->db, id, with_inputs, row);
+}
+
+static long lo_count_queued_db(sqlite3 *db, const char *owner)
+{
+    sqlite3_stmt *s =
+        lo_prep_db(db, "SELECT COUNT(*) FROM jobs WHERE status='accepted' AND owner=?1");
     if (!s) return -1;
     sqlite3_bind_text(s, 1, owner, -1, SQLITE_TRANSIENT);
     long n = sqlite3_step(s) == SQLITE_ROW ? (long)sqlite3_column_int64(s, 0) : -1;
@@ -265,7 +343,7 @@ int lo_store_insert(lo_store *st, lo_job_row *row, const char *idem, int max_que
             goto out;
         }
     }
-    long q = lo_count_queued_locked(st, row->owner);
+    long q = lo_count_queued_db(st->db, row->owner);
     if (q < 0) goto fail;
     if (q >= max_queued) {
         lo_rollback(st);
@@ -310,14 +388,15 @@ out:
 
 int lo_store_get(lo_store *st, const char *id, int with_inputs, lo_job_row *row, lo_error *err)
 {
-    pthread_mutex_lock(&st->mu);
-    int g = lo_get_locked(st, id, with_inputs, row);
+    int slot_;
+    sqlite3 *db = lo_rd_acquire(st, &slot_);
+    int g = lo_get_db(db, id, with_inputs, row);
     int rc = 0;
     if (g < 0)
-        rc = lo_store_fail(st, err, "get");
+        rc = lo_store_fail_db(db, err, "get");
     else if (g == 0)
         rc = lo_error_set(err, LO_ENOTFOUND, "", "no job with id '%s'", id);
-    pthread_mutex_unlock(&st->mu);
+    lo_rd_release(st, slot_);
     return rc;
 }
 
@@ -326,15 +405,16 @@ int lo_store_list(lo_store *st, const char *status, const char *owner, int limit
 {
     *n = 0;
     *total = 0;
-    pthread_mutex_lock(&st->mu);
+    int slot_;
+    sqlite3 *db = lo_rd_acquire(st, &slot_);
     int rc = 0;
-    sqlite3_stmt *c = lo_prep(st, "SELECT COUNT(*) FROM jobs WHERE (?1 IS NULL OR status=?1)"
-                                  " AND (?2 IS NULL OR owner=?2)");
-    sqlite3_stmt *s = lo_prep(st, "SELECT " LO_ROW_COLUMNS LO_ROW_FROM
-                                  "WHERE (?1 IS NULL OR j.status=?1) AND (?2 IS NULL OR "
-                                  "j.owner=?2) ORDER BY j.seq DESC LIMIT ?3 OFFSET ?4");
+    sqlite3_stmt *c = lo_prep_db(db, "SELECT COUNT(*) FROM jobs WHERE (?1 IS NULL OR status=?1)"
+                                     " AND (?2 IS NULL OR owner=?2)");
+    sqlite3_stmt *s = lo_prep_db(db, "SELECT " LO_ROW_COLUMNS LO_ROW_FROM
+                                     "WHERE (?1 IS NULL OR j.status=?1) AND (?2 IS NULL OR "
+                                     "j.owner=?2) ORDER BY j.seq DESC LIMIT ?3 OFFSET ?4");
     if (!c || !s) {
-        rc = lo_store_fail(st, err, "list");
+        rc = lo_store_fail_db(db, err, "list");
         goto out;
     }
     sqlite3_stmt *both[2] = {c, s};
@@ -350,7 +430,7 @@ int lo_store_list(lo_store *st, const char *status, const char *owner, int limit
 out:
     sqlite3_finalize(c);
     sqlite3_finalize(s);
-    pthread_mutex_unlock(&st->mu);
+    lo_rd_release(st, slot_);
     return rc;
 }
 
@@ -367,7 +447,9 @@ int lo_store_claim(lo_store *st, lo_job_row *row, lo_error *err)
                     " (SELECT MIN(owner) FROM jobs WHERE status='accepted' AND owner > ?1),"
                     " (SELECT MIN(owner) FROM jobs WHERE status='accepted')) ORDER BY seq LIMIT 1");
     if (!s) goto fail;
+    pthread_mutex_lock(&st->lomu);
     sqlite3_bind_text(s, 1, st->last_owner, -1, SQLITE_TRANSIENT);
+    pthread_mutex_unlock(&st->lomu);
     char id[LO_JOB_ID_MAX] = "";
     if (sqlite3_step(s) == SQLITE_ROW) lo_col_text(s, 0, id, sizeof id);
     sqlite3_finalize(s);
@@ -389,7 +471,9 @@ int lo_store_claim(lo_store *st, lo_job_row *row, lo_error *err)
         rc = lo_store_fail(st, err, "claim commit");
         goto out;
     }
+    pthread_mutex_lock(&st->lomu);
     snprintf(st->last_owner, sizeof st->last_owner, "%s", row->owner);
+    pthread_mutex_unlock(&st->lomu);
     rc = 1;
     goto out;
 fail:
@@ -539,11 +623,12 @@ out:
 int lo_store_result(lo_store *st, const char *id, char **json, lo_error *err)
 {
     *json = NULL;
-    pthread_mutex_lock(&st->mu);
+    int slot_;
+    sqlite3 *db = lo_rd_acquire(st, &slot_);
     int rc = 0;
-    sqlite3_stmt *s = lo_prep(st, "SELECT body, expired FROM results WHERE job_id=?1");
+    sqlite3_stmt *s = lo_prep_db(db, "SELECT body, expired FROM results WHERE job_id=?1");
     if (!s) {
-        rc = lo_store_fail(st, err, "result");
+        rc = lo_store_fail_db(db, err, "result");
         goto out;
     }
     sqlite3_bind_text(s, 1, id, -1, SQLITE_TRANSIENT);
@@ -561,7 +646,7 @@ int lo_store_result(lo_store *st, const char *id, char **json, lo_error *err)
     }
     sqlite3_finalize(s);
 out:
-    pthread_mutex_unlock(&st->mu);
+    lo_rd_release(st, slot_);
     return rc;
 }
 
@@ -596,26 +681,28 @@ out:
 int lo_store_counts(lo_store *st, long counts[5], lo_error *err)
 {
     memset(counts, 0, 5 * sizeof counts[0]);
-    pthread_mutex_lock(&st->mu);
+    int slot_;
+    sqlite3 *db = lo_rd_acquire(st, &slot_);
     int rc = 0;
-    sqlite3_stmt *s = lo_prep(st, "SELECT status, COUNT(*) FROM jobs GROUP BY status");
-    if (!s) rc = lo_store_fail(st, err, "counts");
+    sqlite3_stmt *s = lo_prep_db(db, "SELECT status, COUNT(*) FROM jobs GROUP BY status");
+    if (!s) rc = lo_store_fail_db(db, err, "counts");
     while (s && sqlite3_step(s) == SQLITE_ROW) {
         const char *t = (const char *)sqlite3_column_text(s, 0);
         for (int i = 0; i < 5; i++)
             if (t && !strcmp(t, lo_job_statuses[i])) counts[i] = (long)sqlite3_column_int64(s, 1);
     }
     sqlite3_finalize(s);
-    pthread_mutex_unlock(&st->mu);
+    lo_rd_release(st, slot_);
     return rc;
 }
 
 int lo_store_queued_by(lo_store *st, const char *owner, long *n, lo_error *err)
 {
-    pthread_mutex_lock(&st->mu);
-    *n = lo_count_queued_locked(st, owner);
-    int rc = *n < 0 ? lo_store_fail(st, err, "queued") : 0;
-    pthread_mutex_unlock(&st->mu);
+    int slot_;
+    sqlite3 *db = lo_rd_acquire(st, &slot_);
+    *n = lo_count_queued_db(db, owner);
+    int rc = *n < 0 ? lo_store_fail_db(db, err, "queued") : 0;
+    lo_rd_release(st, slot_);
     return rc;
 }
 
@@ -630,21 +717,27 @@ static int lo_owner_before(const char *a, const char *b, const char *last)
 int lo_store_queue_position(lo_store *st, const char *id, long *pos, lo_error *err)
 {
     *pos = 0;
-    pthread_mutex_lock(&st->mu);
+    int slot_;
+    sqlite3 *db = lo_rd_acquire(st, &slot_);
     int rc = 0;
     lo_job_row row;
-    int g = lo_get_locked(st, id, 0, &row);
+    int g = lo_get_db(db, id, 0, &row);
     if (g != 1 || strcmp(row.status, "accepted") != 0) {
-        if (g < 0) rc = lo_store_fail(st, err, "position");
+        if (g < 0) rc = lo_store_fail_db(db, err, "position");
         goto out;
     }
+    char last[LO_OWNER_MAX];
+    pthread_mutex_lock(&st->lomu);
+    memcpy(last, st->last_owner, sizeof last);
+    pthread_mutex_unlock(&st->lomu);
     /* k: jobs of the same owner ahead of this one. Under round-robin (no new arrivals) every
      * other owner o runs min(n_o, k + 1) jobs first if it comes before this owner in the cycle,
      * min(n_o, k) if after. */
-    sqlite3_stmt *s = lo_prep(st, "SELECT COUNT(*) FROM jobs WHERE status='accepted' AND owner=?1"
-                                  " AND seq < ?2");
+    sqlite3_stmt *s =
+        lo_prep_db(db, "SELECT COUNT(*) FROM jobs WHERE status='accepted' AND owner=?1"
+                       " AND seq < ?2");
     if (!s) {
-        rc = lo_store_fail(st, err, "position");
+        rc = lo_store_fail_db(db, err, "position");
         goto out;
     }
     sqlite3_bind_text(s, 1, row.owner, -1, SQLITE_TRANSIENT);
@@ -652,22 +745,22 @@ int lo_store_queue_position(lo_store *st, const char *id, long *pos, lo_error *e
     long k = sqlite3_step(s) == SQLITE_ROW ? (long)sqlite3_column_int64(s, 0) : 0;
     sqlite3_finalize(s);
     long ahead = k;
-    s = lo_prep(st, "SELECT owner, COUNT(*) FROM jobs WHERE status='accepted' AND owner != ?1"
-                    " GROUP BY owner");
+    s = lo_prep_db(db, "SELECT owner, COUNT(*) FROM jobs WHERE status='accepted' AND owner != ?1"
+                       " GROUP BY owner");
     if (!s) {
-        rc = lo_store_fail(st, err, "position");
+        rc = lo_store_fail_db(db, err, "position");
         goto out;
     }
     sqlite3_bind_text(s, 1, row.owner, -1, SQLITE_TRANSIENT);
     while (sqlite3_step(s) == SQLITE_ROW) {
         const char *o = (const char *)sqlite3_column_text(s, 0);
         long n = (long)sqlite3_column_int64(s, 1);
-        long share = lo_owner_before(o ? o : "", row.owner, st->last_owner) ? k + 1 : k;
+        long share = lo_owner_before(o ? o : "", row.owner, last) ? k + 1 : k;
         ahead += n < share ? n : share;
     }
     sqlite3_finalize(s);
     *pos = ahead + 1;
 out:
-    pthread_mutex_unlock(&st->mu);
+    lo_rd_release(st, slot_);
     return rc;
 }
