@@ -41,8 +41,9 @@ int lo_result_write_file(const json_t *result, int format, const char *path, lo_
 /* Computes the "summary" of a single-solve result from its series (replacing any) and returns
  * 0; fields whose series are missing are left out. Peaks are node values. rmsd: root mean
  * square over the nodes of q/<c> - data/<c>, in deg for angles ("rmsd_deg") and m for positions
- * ("rmsd_m"), for the coordinates of the result's "tracked" object (all with data if absent). The touchdown the solution shows: the first time the total snow normal force
- * exceeds LO_RESULT_TOUCHDOWN_BW (linear interpolation between nodes). */
+ * ("rmsd_m"), for the coordinates of the result's "tracked" object (all with data if absent). The
+ * touchdown the solution shows: the first time the total snow normal force exceeds
+ * LO_RESULT_TOUCHDOWN_BW (linear interpolation between nodes). */
 #define LO_RESULT_TOUCHDOWN_BW 0.1
 int lo_result_summarize(json_t *result, lo_error *err);
 

@@ -21,11 +21,11 @@
 /* Hard limits on a job (the daemon fills them from its settings; lo_job_limits_default gives the
  * CLI's). */
 typedef struct lo_job_limits {
-    int max_nodes;         /* grid nodes per solve */
-    int max_iter;          /* IPOPT iterations per solve */
-    double max_wall_s;     /* wall time per solve [s] */
-    int max_samples;       /* samples per tracking signal */
-    int max_sweep;         /* weights in a sweep */
+    int max_nodes;          /* grid nodes per solve */
+    int max_iter;           /* IPOPT iterations per solve */
+    double max_wall_s;      /* wall time per solve [s] */
+    int max_samples;        /* samples per tracking signal */
+    int max_sweep;          /* weights in a sweep */
     long max_content_bytes; /* inline tracking-file content [bytes] */
 } lo_job_limits;
 
@@ -44,8 +44,8 @@ typedef struct lo_job lo_job; /* a parsed, validated job (opaque) */
  * document ({"inputs": {...}}) and is borrowed. On error, err->pointer is a JSON pointer into doc
  * and err->text a sentence saying what is allowed; *out is untouched. On success *out is new and
  * owned by the caller (lo_job_destroy). */
-int lo_job_parse(const char *process_id, const json_t *doc, const lo_job_limits *lim,
-                 lo_job **out, lo_error *err);
+int lo_job_parse(const char *process_id, const json_t *doc, const lo_job_limits *lim, lo_job **out,
+                 lo_error *err);
 void lo_job_destroy(lo_job *job);
 const char *lo_job_process(const lo_job *job);
 /* Job ids this job refers to (warm start, initial posture), so the daemon can check ownership
@@ -55,12 +55,12 @@ const char *const *lo_job_references(const lo_job *job);
 /* One progress event: an IPOPT iteration, or the start of a stage (also the first stage of a
  * single-solve job), reported with iteration 0 and objective, inf_pr, inf_du NaN. */
 typedef struct lo_progress {
-    const char *stage;  /* "baseline", "minimize_acl", "sweep w=0.3", ... (borrowed) */
+    const char *stage; /* "baseline", "minimize_acl", "sweep w=0.3", ... (borrowed) */
     int stage_index, stage_count;
-    int iteration;      /* IPOPT iteration in this stage */
+    int iteration; /* IPOPT iteration in this stage */
     double objective, inf_pr, inf_du;
-    double elapsed_s;   /* since the job started */
-    double fraction;    /* 0..1 estimate of the whole job's progress */
+    double elapsed_s; /* since the job started */
+    double fraction;  /* 0..1 estimate of the whole job's progress */
 } lo_progress;
 
 typedef struct lo_run_hooks {
