@@ -75,7 +75,12 @@ extract() {
                if (!src[1]) { print "no time column" > "/dev/stderr"; exit 3 }
                hdr = 1; next }
         $1 !~ /^[-+0-9.]/ { next }   # the units row
-        { line = ""; for (k = 1; k <= n; k++) line = line (k > 1 ? " " : "") (src[k] ? $(src[k]) : "NaN")
+        { line = ""
+          for (k = 1; k <= n; k++) {
+              v = src[k] ? $(src[k]) : "NaN"
+              if (v !~ /^[-+]?([0-9]+[.]?[0-9]*|[.][0-9]+)([eE][-+]?[0-9]+)?$/) v = "NaN"  # nan, null, ""
+              line = line (k > 1 ? " " : "") v
+          }
           print line }' "$1"
 }
 extract "$base" >"$tmp/a.dat" || { echo "plot_study.sh: $base is not a landopt result CSV" >&2; exit 3; }

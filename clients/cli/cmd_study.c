@@ -14,12 +14,12 @@
  * writes the table of peak ACL force against w and its figure.
  *
  * Numbers printed: peaks are node values of the result series (knee_<r|l>/F_acl_bw,
- * snow/total_normal_bw), "at peak ACL" is the node of the baseline's right-knee peak (the
- * paper's instant), angles in the paper's reporting convention (angle/ series), moments in the
- * paper's signs (moment/ series, N m/kg). Kinematic change between the two landings: RMSD over
- * the nodes of each angle/ series. A muscle "changed" at the peak when its activation differs by
- * more than MUSCLE_DELTA. The paper's values are printed for comparison only; nothing here is
- * fitted to them.
+ * snow/total_normal_bw) over all nodes but the first (see peak_of), "at peak ACL" is the node of
+ * the baseline's right-knee peak (the paper's instant), angles in the paper's reporting convention
+ * (angle/ series), moments in the paper's signs (moment/ series, N m/kg). Kinematic change between
+ * the two landings: RMSD over the nodes of each angle/ series. A muscle "changed" at the peak when
+ * its activation differs by more than MUSCLE_DELTA. The paper's values are printed for comparison
+ * only; nothing here is fitted to them.
  */
 #include "cli.h"
 #include "lo_error.h"
@@ -42,6 +42,12 @@
 #define FILE_MAX     (16L << 20) /* bytes of a tracking, sigma or model file */
 #define MUSCLE_DELTA 0.05        /* activation change that counts as "changed" [-] */
 #define PATH_MAX_LEN 1024
+/* Solver tolerances of the study. The job defaults (tol 1e-4, constr_viol_tol 1e-4 in the
+ * residuals' units, N and N m) are not reached on the landing in 15 minutes: IPOPT stalls with
+ * the dynamics satisfied to 0.01-1 N, 1e-5 of the forces at the impact (data/STUDY.md). 0.1 N
+ * (1.3e-4 body weight) and a scaled NLP error of 1e-3 are met in a few hundred iterations. */
+#define STUDY_TOL         1e-3
+#define STUDY_CONSTR_VIOL 0.1
 
 /* Heinrich et al. 2020, section 3 (for the side-by-side table only). */
 static const double paper_acl_base[2] = {1.13, 0.32}, paper_acl_min[2] = {0.13, 0.12}; /* BW */
@@ -51,7 +57,7 @@ static const double paper_angles[2][3] = {{58.4, 40.1, 10.3}, {61.5, 47.3, 13.1}
 static const double paper_moments[2][3] = {{0.90, 1.62, -0.85}, {0.61, 0.62, 0.51}}; /* N m/kg */
 
 typedef struct study_opts {
-    const char *tracking, *sigma, *model, *outdir, *job_out;
+    const char *tracking, *sigma, *model, *outdir, *job_out, *warm, *solver_json;
     int nodes, max_iter, plots, quiet, nsweep;
     double t0, t1, refine, tol, acl_weight, max_wall_s;
     double sweep[MAX_SWEEP];
@@ -76,10 +82,14 @@ static void usage(FILE *out)
             "  --nodes N         collocation nodes (default: the job default, 60)\n"
             "  --t0 T, --t1 T    first and last node time [s] (default -0.1, 0.27)\n"
             "  --refine F        node density factor around touchdown (default 1: uniform)\n"
-            "  --tol X           IPOPT tolerance (default the job default, 1e-4)\n"
+            "  --tol X           IPOPT tolerance (default 1e-3; constr_viol_tol 0.1 N / N m)\n"
             "  --max-iter N      IPOPT iterations per solve (default 3000)\n"
             "  --max-wall S      wall-time limit per solve [s] (default 900)\n"
             "  --acl-weight W    w of the ACL term in the minimising landing (default 1)\n"
+            "  --solver JSON     more IPOPT options as a JSON object, e.g.\n"
+            "                    '{\"constr_viol_tol\": 0.1, \"mu_strategy\": \"monotone\"}'\n"
+            "  --warm-start FILE start the baseline from this result (e.g. an earlier\n"
+            "                    baseline.json) instead of the data\n"
             "  --sweep W1,W2,..  also run the weight study over these w (e.g. 0,0.1,0.3,1,3,10)\n"
             "  -o DIR            write study.json, baseline.{json,csv,sto},\n"
             "                    minimize_acl.{json,csv,sto}, figures (fig*.png), and with\n"
@@ -181,12 +191,15 @@ static double at(const json_t *arr, int k)
     return v && json_is_number(v) ? json_number_value(v) : NAN;
 }
 
-/* Node index and value of the maximum of a series (-1 when absent). */
+/* Node index and value of the maximum of a series over the nodes after the first (-1 when
+ * absent). The first node is left out: its fibre lengths and rates are not tied to the dynamics
+ * by any collocation interval (backward Euler constrains nodes 1..N-1), so muscle forces and the
+ * knee loads derived from them are not meaningful there. */
 static int peak_of(const json_t *arr, double *val)
 {
     int best = -1;
     double b = -INFINITY;
-    for (size_t k = 0; k < json_array_size(arr); k++) {
+    for (size_t k = 1; k < json_array_size(arr); k++) {
         double v = at(arr, (int)k);
         if (isfinite(v) && v > b) b = v, best = (int)k;
     }
@@ -316,11 +329,26 @@ static json_t *build_inputs(const study_opts *o, lo_error *err)
     if (isfinite(o->t1)) json_object_set_new(grid, "t1", json_real(o->t1));
     if (isfinite(o->refine)) json_object_set_new(grid, "touchdown_refine", json_real(o->refine));
     json_object_set_new(in, "grid", grid);
-    json_t *solver = json_object();
-    if (isfinite(o->tol)) json_object_set_new(solver, "tol", json_real(o->tol));
+    /* the study's tolerances (STUDY_TOL, STUDY_CONSTR_VIOL above); --tol and --solver override */
+    json_t *solver = json_pack("{s:f,s:f}", "tol", isfinite(o->tol) ? o->tol : STUDY_TOL,
+                               "constr_viol_tol", STUDY_CONSTR_VIOL);
     if (o->max_iter) json_object_set_new(solver, "max_iter", json_integer(o->max_iter));
     if (isfinite(o->max_wall_s))
         json_object_set_new(solver, "max_wall_s", json_real(o->max_wall_s));
+    if (o->solver_json) {
+        json_error_t je;
+        json_t *extra = json_loads(o->solver_json, 0, &je);
+        if (!json_is_object(extra)) {
+            json_decref(extra);
+            json_decref(solver);
+            json_decref(in);
+            lo_error_set(err, LO_EINVAL, "--solver", "not a JSON object of solver options (%s)",
+                         je.text);
+            return NULL;
+        }
+        json_object_update(solver, extra);
+        json_decref(extra);
+    }
     json_object_set_new(in, "solver", solver);
     if (isfinite(o->acl_weight))
         json_object_set_new(in, "weights", json_pack("{s:f}", "acl", o->acl_weight));
@@ -521,6 +549,8 @@ static void draw(const char *dir, const char *a, const char *b, const char *swee
     char pa[PATH_MAX_LEN], pb[PATH_MAX_LEN];
     snprintf(pa, sizeof pa, "%s/%s", dir, a);
     snprintf(pb, sizeof pb, "%s/%s", dir, b);
+    fflush(stdout); /* or the child's freopen would write the buffered table a second time */
+    fflush(stderr);
     pid_t pid = fork();
     if (pid == 0) {
         /* the script lists the files it wrote on stdout: keep the table clean */
@@ -640,6 +670,10 @@ int lo_cmd_study(int argc, char **argv)
             o.outdir = v;
         else if (!strcmp(a, "--job"))
             o.job_out = v;
+        else if (!strcmp(a, "--warm-start"))
+            o.warm = v;
+        else if (!strcmp(a, "--solver"))
+            o.solver_json = v;
         else if (!strcmp(a, "--nodes"))
             bad = parse_int(v, &o.nodes);
         else if (!strcmp(a, "--max-iter"))
@@ -678,6 +712,21 @@ int lo_cmd_study(int argc, char **argv)
     if (!in) {
         fprintf(stderr, "landopt study: %s: %s\n", err.pointer, err.text);
         return LO_EXIT_INVALID;
+    }
+    if (o.warm) {
+        json_error_t je;
+        json_t *w = json_load_file(o.warm, 0, &je);
+        if (!json_is_object(w)) {
+            json_decref(w);
+            json_decref(in);
+            fprintf(stderr, "landopt study: --warm-start %s: not a result document (%s)\n", o.warm,
+                    je.text);
+            return LO_EXIT_INVALID;
+        }
+        /* a study result: start from its baseline stage */
+        const json_t *st = json_array_get(json_object_get(w, "stages"), 0);
+        json_object_set_new(in, "warm_start", json_pack("{s:O}", "result", st ? st : w));
+        json_decref(w);
     }
     json_t *doc = json_pack("{s:s,s:o}", "process", "study", "inputs", in);
     if (mkdir(o.outdir, 0777) && errno != EEXIST) {
