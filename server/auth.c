@@ -83,7 +83,12 @@ int lo_auth_load(const char *path, lo_auth **out, lo_error *err)
         memset(t, 0, sizeof *t);
         memcpy(t->token, tok, strlen(tok));
         t->len = strlen(tok);
-        snprintf(t->who.owner, sizeof t->who.owner, "%s", owner);
+        /* bounded copy: owner names longer than the field were refused above; gcc -O0 cannot
+         * see that and warns about snprintf truncation */
+        size_t owner_len = strlen(owner);
+        if (owner_len >= sizeof t->who.owner) owner_len = sizeof t->who.owner - 1;
+        memcpy(t->who.owner, owner, owner_len);
+        t->who.owner[owner_len] = '\0';
         t->who.admin = !strcmp(role, "admin");
     }
     fclose(f);
