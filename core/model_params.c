@@ -26,10 +26,19 @@
  *   deg, knee -160..5 deg). No ankle limit: the boot restrains the ankle.
  * - Boot [E] (3.4): forward 7 N m/deg beyond a neutral lean of 15 deg, unloading at 60 %, rear
  *   35 N m/deg after 3 deg of free play, blend speed 0.1 rad/s, smoothing 1 deg.
- * - Snow [E] (3.3): 1e6 N/m per segment, Hunt-Crossley 0.75 s/m, smoothing 0.2 mm
- *   (penetrations are 0.05-0.3 mm from standing to the 6.9 BW peak; the smoothing's attraction in
- *   the air, k y0^2/(4y), stays below 0.3 % BW on all 18 points at 0.3 m), mu 0.05,
- *   friction speed scale 0.1 m/s (skis slide at 20-30 m/s, so tanh(vx/v0) is 1 in practice).
+ * - Snow contact [E] (3.3, /work/notes/contact.md): 1e5 N/m per segment. This is not the snow
+ *   alone (a race piste's hardness gives 1.5e6-1.5e7 N/m per segment, under 1 mm at 7 BW) but
+ *   everything in series between the rigid skeleton and the snow that the rigid bodies leave out:
+ *   heel pad, liner, boot sole, binding and plate, the ski's local flattening and the snow; it is
+ *   gait2d's contact stiffness per point (1e5 N/m, gait2d_parameters.md 4.1), which plays the
+ *   same lumped role for a shod foot. With 1e6 N/m the 1.29 m drop gave an 81 BW spike 0.5 ms
+ *   after contact (the equipment masses and the rigid leg column hitting a stiff spring) and
+ *   step-dependent chatter; with 1e5 N/m the peak is ~28 BW at ~8 ms with ~35 mm of lumped
+ *   deformation, converged in the step (still well above the paper's 6.92 BW: contact.md says
+ *   why). Hunt-Crossley 0.75 s/m saturating at 0.5 m/s (rate factor 0.625..1.375; unsaturated,
+ *   it multiplied the force by 4.8 at 5 m/s and pulled points leaving faster than 1.33 m/s),
+ *   smoothing 0.2 mm (the attraction in the air, k y0^2/(4y), is ~3e-3 N per point at 0.3 m),
+ *   mu 0.05, friction speed scale 0.1 m/s (skis slide at 20-30 m/s, so tanh(vx/v0) is 1).
  * - Slope 26 deg [E/D]: the paper's trunk lean of 54.9 deg to the vertical against a trunk about
  *   28 deg ahead of the slope normal implies a 25-30 deg landing slope (reference 4).
  * - Muscles: Gerritsen et al. 1996 via gait2d (table 3.1) [V]; shared constants of the implicit
@@ -89,8 +98,13 @@ void lo_model_params_default(lo_model_params *p)
     p->boot = (lo_boot_mass){2.2, {0.04, -0.02}, 0.03};
     p->binding = (lo_boot_mass){2.2, {0.06, -0.12}, 0.066};
 
-    p->snow = (lo_snow_params){
-        .stiffness = 1e6, .damping = 0.75, .y0 = 2e-4, .k_lin = 0.0, .mu = 0.05, .v0 = 0.1};
+    p->snow = (lo_snow_params){.stiffness = 1e5,
+                               .damping = 1.5,
+                               .damping_speed = 0.5,
+                               .y0 = 2e-4,
+                               .k_lin = 0.0,
+                               .mu = 0.05,
+                               .v0 = 0.1};
 
     p->hip_limit = (lo_joint_limit){-30 * DEG, 160 * DEG, 5000, 2 * DEG, 0.1};
     p->knee_limit = (lo_joint_limit){-160 * DEG, 5 * DEG, 5000, 2 * DEG, 0.1};
@@ -263,10 +277,21 @@ static const param_def defs[] = {
      "ski midpoint (centre of the middle segment) along the foot frame x"},
     {"ski.cm_y", 0, 1, OFF(ski.cm_y), 0, 0.05, "m", "[E] half the ski thickness", 1,
      "ski segment centre of mass above the base line"},
-    {"snow.stiffness", 0, 1, OFF(snow.stiffness), 1e3, 1e9, "N/m", SNOW33, 1,
-     "normal stiffness per ski segment (Moessner hardness x segment area: 1.5e6-1.5e7)"},
+    {"snow.stiffness", 0, 1, OFF(snow.stiffness), 1e3, 1e9, "N/m",
+     "[E] lumped series compliance (snow + ski + plate/binding + boot sole/liner + heel pad) as "
+     "gait2d's contact stiffness per point (gait2d_parameters.md 4.1); snow alone would be "
+     "1.5e6-1.5e7 (acl_and_ski_parameters.md 3.3); /work/notes/contact.md",
+     1,
+     "normal contact stiffness per ski segment (default 1e5: ~0.5 mm standing, ~35 mm at the "
+     "peak of the 1.29 m drop)"},
     {"snow.damping", 0, 1, OFF(snow.damping), 0, 10, "s/m", SNOW33, 1,
-     "Hunt-Crossley damping: Fy = k d (1 - damping vy)"},
+     "Hunt-Crossley damping c: Fy = k d (1 + c vs tanh(-vy/vs)), i.e. k d (1 - c vy) when slow"},
+    {"snow.damping_speed", 0, 1, OFF(snow.damping_speed), 1e-3, 100, "m/s",
+     "[E] saturation of the Hunt-Crossley rate factor at 1 +- c vs (0.625..1.375 by default) "
+     "instead of 4.8 at a 5 m/s impact; /work/notes/contact.md",
+     1,
+     "speed vs at which the damping saturates; damping x damping_speed must stay below 1 (a "
+     "point leaving the snow is never pulled)"},
     {"snow.y0", 0, 1, OFF(snow.y0), 1e-6, 0.05, "m", "[E] gait2d smoothing (MAN 2.8)", 1,
      "soft-plus smoothing of the penetration d = (sqrt(y^2 + y0^2) - y)/2"},
     {"snow.k_lin", 0, 1, OFF(snow.k_lin), 0, 1e4, "N/m", "[E] gait2d code's - y term", 1,
@@ -426,6 +451,12 @@ int lo_model_params_validate(const lo_model_params *p, lo_error *err)
             return lo_error_set(err, LO_EINVAL, limname[k],
                                 "the joint limit's max (%g rad) must be above its min (%g rad)",
                                 lim[k]->max, lim[k]->min);
+    if (!(p->snow.damping * p->snow.damping_speed < 1.0))
+        return lo_error_set(err, LO_EINVAL, "/snow/damping_speed",
+                            "snow.damping x snow.damping_speed (%g s/m x %g m/s) must be below 1: "
+                            "the rate factor 1 + c vs tanh(-vy/vs) would turn negative and pull a "
+                            "ski segment leaving the snow",
+                            p->snow.damping, p->snow.damping_speed);
     if (p->muscle_shared.tact > p->muscle_shared.tdeact)
         return lo_error_set(err, LO_EINVAL, "/muscle_shared/tact",
                             "tact (%g s) must not exceed tdeact (%g s): He et al. 1991 needs "

@@ -96,6 +96,8 @@ typedef struct lo_boot_params {
 typedef struct lo_snow_params {
     double stiffness; /* normal stiffness per segment [N/m] */
     double damping;   /* Hunt-Crossley damping coefficient [s/m] */
+    double damping_speed; /* speed scale at which the rate factor saturates [m/s]: the factor
+                             is 1 + damping damping_speed tanh(-vy/damping_speed) */
     double y0;        /* soft-plus smoothing of the penetration [m] */
     double k_lin;     /* small bidirectional linear term (gait2d's "- y") [N/m] */
     double mu;        /* Coulomb friction coefficient ski-snow [-] */

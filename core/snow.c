@@ -1,6 +1,7 @@
 /*
- * snow.c: penetration force and smoothed Coulomb friction of the snow on one ski contact point,
- * with exact partials and the potential of the elastic part (equations in snow.h).
+ * snow.c: penetration force (with a speed-saturating Hunt-Crossley rate factor) and smoothed
+ * Coulomb friction of the snow on one ski contact point, with exact partials and the potential of
+ * the elastic part (equations in snow.h).
  *
  * The smoothed penetration d = (r - y)/2 is computed as y0^2/(2 (r + y)) in the air (y > 0), and
  * its slope (y/r - 1)/2 as -y0^2/(2 r (r + y)), where r - y would cancel, so the tiny force far
@@ -16,10 +17,15 @@ void lo_snow_force_eval(const lo_snow_params *p, double y, double vx, double vy,
     double r = sqrt(y * y + y0 * y0);
     double d = y > 0 ? 0.5 * y0 * y0 / (r + y) : 0.5 * (r - y); /* gait2d MAN eq. 12 */
     double dd = y > 0 ? -0.5 * y0 * y0 / (r * (r + y)) : 0.5 * (y / r - 1.0); /* (y - r)/(2r) */
-    double damp = 1.0 - p->damping * vy; /* Hunt-Crossley-type: stiffer when moving in */
+    /* rate factor g = 1 + c vs tanh(-vy/vs): Hunt-Crossley 1 - c vy for slow motion, saturating
+     * at 1 +- c vs (stiffer moving in, softer leaving, never pulling) */
+    double vs = p->damping_speed;
+    double th = tanh(-vy / vs);
+    double damp = 1.0 + p->damping * vs * th;
+    double ddamp = -p->damping * (1.0 - th * th); /* dg/dvy */
     double fy = p->stiffness * d * damp - p->k_lin * y;
     double dfy_dy = p->stiffness * dd * damp - p->k_lin;
-    double dfy_dvy = -p->stiffness * d * p->damping;
+    double dfy_dvy = p->stiffness * d * ddamp;
     double t = tanh(vx / p->v0);
     out->fy = fy;
     out->dfy_dy = dfy_dy;

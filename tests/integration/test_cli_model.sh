@@ -48,12 +48,12 @@ P = {x["name"]: x for x in d["parameters"]}
 for x in d["parameters"]:
     assert x["unit"] and x["provenance"] and x["doc"] and isinstance(x["estimate"], bool), x
     assert x["pointer"] == "/" + x["name"].replace(".", "/"), x
-assert P["snow.stiffness"]["value"] == 1e6 and P["snow.stiffness"]["estimate"]
+assert P["snow.stiffness"]["value"] == 1e5 and P["snow.stiffness"]["estimate"]
 assert P["snow.stiffness"]["unit"] == "N/m"
 assert len(P["ski.joint_stiffness"]["value"]) == 8
 assert "snow.stiffness" in d["estimates"] and "body.mass" not in d["estimates"]
 assert abs(d["body_weight"] - 779.0) < 1e-6
-assert d["model"]["snow"]["stiffness"] == 1e6 and "knee" in d["model"]
+assert d["model"]["snow"]["stiffness"] == 1e5 and "knee" in d["model"]
 print("describe ok: %d parameters, %d estimates, hash %s" % (len(P), len(d["estimates"]),
                                                               d["model_hash"]))
 EOF
@@ -111,7 +111,7 @@ right = [p for p in s["points"] if p["ski"] == "right"]
 left = [p for p in s["points"] if p["ski"] == "left"]
 assert all(p["point"][1] < 0 for p in right), right      # right ski in the snow
 assert all(p["point"][1] > 0.01 for p in left), left     # left ski in the air
-assert s["right"][1] > 1000 and abs(s["left"][1]) < 50, (s["right"], s["left"])
+assert s["right"][1] > 100 and abs(s["left"][1]) < 50, (s["right"], s["left"])
 assert s["right"][0] < 0                                  # friction against sliding downhill
 assert abs(s["total"][1] - s["right"][1] - s["left"][1]) < 1e-6
 assert "net" in d["moments"]["knee_angle_r"]

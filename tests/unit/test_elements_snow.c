@@ -4,7 +4,10 @@
  * 1. The partials equal central differences over a grid: in the air, at the surface,
  *    penetrating, moving in, at rest and leaving, sliding both ways and nearly at rest.
  * 2. The energy is the potential of the elastic part (k d - k_lin y).
- * 3. Physics: friction opposes sliding with |Fx| = mu Fy when sliding fast; the snow carries the
+ * 3. Physics: the rate factor is Hunt-Crossley's 1 - c vy when slow and saturates at 1 +- c vs
+ *    when fast (a 5 m/s impact is not amplified 4.8x; a point leaving fast is not pulled), it
+ *    only dissipates, and the parameter check refuses c vs >= 1.
+ *    Friction opposes sliding with |Fx| = mu Fy when sliding fast; the snow carries the
  *    whole skier (body + equipment) on 18 flat segments at a small penetration, and the paper's
  *    peak of 6.92 BW at a few millimetres (both printed); far in the air the force is negligible.
  */
@@ -41,14 +44,16 @@ static void check(const lo_snow_params *p, double y, double vx, double vy)
 static void test_partials(void)
 {
     lo_snow_params p = P.snow, q = P.snow;
-    q.k_lin = 50; /* also with the bidirectional term */
+    q.k_lin = 50; /* also with the bidirectional term, a stiffer snow and a wider saturation */
+    q.stiffness = 1e6;
+    q.damping_speed = 1.2;
     const double ys[] = {0.3, 0.01, 1e-3, 2e-4, 0, -1e-4, -5e-4, -2e-3, -0.01};
     const double vxs[] = {-2, -0.05, 0, 1e-3, 0.05, 25};
-    const double vys[] = {-5, -0.3, 0, 0.2, 1.0}; /* into the snow, at rest, leaving */
+    const double vys[] = {-5, -0.3, 0, 0.2, 1.0, 6.0}; /* into the snow, at rest, leaving */
     int n = 0;
     for (int i = 0; i < 9; i++)
         for (int j = 0; j < 6; j++)
-            for (int k = 0; k < 5; k++, n += 2) {
+            for (int k = 0; k < 6; k++, n += 2) {
                 check(&p, ys[i], vxs[j], vys[k]);
                 check(&q, ys[i], vxs[j], vys[k]);
             }
@@ -66,12 +71,45 @@ static void test_physics(void)
     lo_snow_force_eval(p, -1e-3, -25, 0, &f);
     EXPECT_NEAR(f.fx, p->mu * f.fy, 1e-9 * f.fy);
     /* moving into the snow stiffens it (Hunt-Crossley), leaving softens it */
-    lo_snow_force in, out, rest;
+    lo_snow_force in, out, rest, slow;
     lo_snow_force_eval(p, -1e-3, 0, -1, &in);
     lo_snow_force_eval(p, -1e-3, 0, 0, &rest);
     lo_snow_force_eval(p, -1e-3, 0, 0.5, &out);
     EXPECT_TRUE(in.fy > rest.fy && rest.fy > out.fy);
-    EXPECT_NEAR(in.fy / rest.fy, 1 + p->damping, 1e-12);
+    double c = p->damping, vs = p->damping_speed;
+    EXPECT_NEAR(in.fy / rest.fy, 1 + c * vs * tanh(1 / vs), 1e-12);
+    /* slow: Hunt-Crossley's 1 - c vy (to 1e-4 relative at 1 mm/s) */
+    lo_snow_force_eval(p, -1e-3, 0, -1e-3, &slow);
+    EXPECT_NEAR(slow.fy / rest.fy, 1 + c * 1e-3, 1e-4 * 1e-3 * c + 1e-12);
+    /* fast: the factor saturates below 1 + c vs moving in (a 5 m/s landing: 1.375, not the
+     * unsaturated 4.75) and stays above 1 - c vs > 0 leaving, so the snow never pulls */
+    lo_snow_force_eval(p, -1e-3, 0, -5, &in);
+    lo_snow_force_eval(p, -1e-3, 0, 5, &out);
+    EXPECT_TRUE(in.fy / rest.fy < 1 + c * vs && in.fy / rest.fy > 1 + 0.999 * c * vs);
+    EXPECT_TRUE(out.fy / rest.fy > 1 - c * vs && out.fy / rest.fy < 1 - 0.999 * c * vs);
+    EXPECT_TRUE(out.fy > 0);
+    fprintf(stderr,
+            "   rate factor at vy = -5, -1, 0.5, 5 m/s: %.4f %.4f %.4f %.4f (vs = %g m/s)\n",
+            in.fy / rest.fy, 1 + c * vs * tanh(1 / vs), 1 - c * vs * tanh(0.5 / vs),
+            out.fy / rest.fy, vs);
+    /* the damping part only dissipates, (Fy(vy) - Fy(0)) vy <= 0, and the snow only pushes */
+    lo_snow_force r2;
+    lo_snow_force_eval(p, -2e-3, 0, 0, &r2);
+    for (double vy = -8; vy <= 8; vy += 0.25) {
+        lo_snow_force f1;
+        lo_snow_force_eval(p, -2e-3, 0, vy, &f1);
+        EXPECT_TRUE(f1.fy > 0);
+        EXPECT_TRUE((f1.fy - r2.fy) * vy <= 0);
+    }
+    /* the parameter check refuses c vs >= 1 (the factor could turn negative and pull) */
+    lo_model_params bad = P;
+    bad.snow.damping = 2.0;
+    bad.snow.damping_speed = 0.5;
+    lo_error err;
+    EXPECT_INT_EQ(lo_model_params_validate(&bad, &err), LO_EINVAL);
+    EXPECT_TRUE(strcmp(err.pointer, "/snow/damping_speed") == 0);
+    bad.snow.damping_speed = 0.49;
+    EXPECT_INT_EQ(lo_model_params_validate(&bad, &err), 0);
 
     /* carry the whole skier on 18 flat segments at rest: solve Fy(y) = W/18 by bisection */
     double W = lo_model_params_total_mass(&P) * P.gravity * cos(P.slope);

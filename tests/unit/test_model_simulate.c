@@ -11,9 +11,10 @@
  * - Statics: an upright skier on level snow settles until the total snow normal force carries
  *   the total weight incl. equipment.
  * - The drop: touchdown posture, normal velocity -5.03 m/s (1.29 m equivalent landing height),
- *   constant moderate activations (a = u = 0.5, or $LO_DROP_A): prints the normal force history,
- *   the peak total snow normal force in body weights and its time after first contact, and the
- *   largest force later than 10 ms after contact; checks several BW within the first ~50 ms.
+ *   constant moderate activations (a = u = 0.5, or $LO_DROP_A), at h = 1, 0.5 and 0.25 ms:
+ *   prints the normal force history, the peak total snow normal force in body weights and its
+ *   time after first contact, and the largest force later than 10 ms after contact; checks
+ *   2-40 BW between 2 and 50 ms after contact and that the peak has converged in the step.
  */
 #include "lo_test.h"
 #include "model.h"
@@ -298,6 +299,57 @@ static void test_statics(void)
     lo_model_destroy(m);
 }
 
+/* one drop at step h: first contact, peak total snow normal force and its time [s, N] */
+static void drop_run(lo_model *m, const double *x0, double a, double h, int print,
+                     double *t_contact, double *Fpeak, double *t_peak)
+{
+    const lo_model_params *p = &m->p;
+    double T = 0.15;
+    int n = (int)(T / h + 0.5) + 1, nout;
+    double *traj = malloc((size_t)n * LO_NX * sizeof(double));
+    ASSERT_INT_EQ(run(m, x0, T, h, a, traj, &nout), 0);
+    double BW = lo_model_params_body_weight(p), Flate = 0, t_late = 0;
+    *t_contact = -1;
+    *Fpeak = 0;
+    *t_peak = 0;
+    int every = (int)(5e-3 / h + 0.5);
+    for (int k = 0; k < nout; k++) {
+        const double *xk = traj + (size_t)k * LO_NX;
+        if (*t_contact < 0 && lowest_contact(m, xk) < 0) *t_contact = k * h;
+        double F = normal_force(m, xk);
+        if (F > *Fpeak) {
+            *Fpeak = F;
+            *t_peak = k * h;
+        }
+        if (*t_contact >= 0 && k * h > *t_contact + 0.01 && F > Flate) {
+            Flate = F;
+            t_late = k * h;
+        }
+        if (print && k % every == 0)
+            fprintf(stderr,
+                    "  t %5.1f ms: normal force %6.2f BW, deepest point %5.1f mm, knee %6.1f deg, "
+                    "hip vy %5.2f m/s\n",
+                    1e3 * k * h, F / BW, -1e3 * lowest_contact(m, xk), xk[LO_Q_KNEE_R] / DEG,
+                    xk[LO_X_QD + LO_Q_TRUNK_TY]);
+    }
+    const double *xe = traj + (size_t)(nout - 1) * LO_NX;
+    fprintf(stderr,
+            "drop, h = %4.2f ms: first contact at %.2f ms; peak total snow normal force %.2f BW "
+            "at %.2f ms after contact; largest later than 10 ms after contact %.2f BW at %.1f ms; "
+            "at %.0f ms: knee %.1f deg, hip velocity normal to the slope %.2f m/s\n",
+            1e3 * h, 1e3 * *t_contact, *Fpeak / BW, 1e3 * (*t_peak - *t_contact), Flate / BW,
+            1e3 * (t_late - *t_contact), 1e3 * T, xe[LO_Q_KNEE_R] / DEG,
+            xe[LO_X_QD + LO_Q_TRUNK_TY]);
+    free(traj);
+}
+
+/* The drop of issue #3. With the lumped contact (snow.c, /work/notes/contact.md) the peak is
+ * ~30 BW about 7 ms after contact: the impact of the leg acting as a rigid column (the knee does
+ * not start to flex for ~10 ms, the thigh's axis takes the hip's 5 m/s), not a contact spike.
+ * The old stiff contact (1e6 N/m, unsaturated Hunt-Crossley) gave 81 BW at 0.5 ms, growing as
+ * the step shrank (73, 78, 81, 86 BW at h = 1, 0.5, 0.25, 0.1 ms): both bounds and the
+ * convergence check below fail for it. The paper's 6.92 BW at 33 ms is an optimised, tracked
+ * landing, which an open-loop drop with frozen joints at touchdown does not reproduce. */
 static void test_drop(void)
 {
     lo_model_params p;
@@ -311,43 +363,24 @@ static void test_drop(void)
     qd[LO_Q_TRUNK_TY] = -5.03; /* sqrt(2 g 1.29 m) */
     ASSERT_INT_EQ(lo_model_equilibrium_state(m, q, qd, NULL, a, x0), 0);
     x0[LO_Q_TRUNK_TY] += 0.005 - lowest_contact(m, x0);
-    double h = 2.5e-4, T = 0.15;
-    int n = (int)(T / h + 0.5) + 1, nout;
-    double *traj = malloc((size_t)n * LO_NX * sizeof(double));
-    ASSERT_INT_EQ(run(m, x0, T, h, a, traj, &nout), 0);
-    double BW = lo_model_params_body_weight(&p), t_contact = -1, Fpeak = 0, t_peak = 0;
-    double Flate = 0, t_late = 0;
-    for (int k = 0; k < nout; k++) {
-        const double *xk = traj + (size_t)k * LO_NX;
-        if (t_contact < 0 && lowest_contact(m, xk) < 0) t_contact = k * h;
-        double F = normal_force(m, xk);
-        if (F > Fpeak) {
-            Fpeak = F;
-            t_peak = k * h;
-        }
-        if (t_contact >= 0 && k * h > t_contact + 0.01 && F > Flate) {
-            Flate = F;
-            t_late = k * h;
-        }
-        if (k % 20 == 0)
-            fprintf(stderr,
-                    "  t %5.1f ms: normal force %6.2f BW, knee %6.1f deg, hip vy %5.2f m/s\n",
-                    1e3 * k * h, F / BW, xk[LO_Q_KNEE_R] / DEG, xk[LO_X_QD + LO_Q_TRUNK_TY]);
+    double BW = lo_model_params_body_weight(&p);
+    const double hs[3] = {1e-3, 5e-4, 2.5e-4};
+    double tc[3], Fp[3], tp[3];
+    for (int i = 0; i < 3; i++)
+        drop_run(m, x0, a, hs[i], i == 2, &tc[i], &Fp[i], &tp[i]);
+    fprintf(stderr, "drop: BW = %.1f N; peak %.2f / %.2f / %.2f BW at h = 1 / 0.5 / 0.25 ms\n", BW,
+            Fp[0] / BW, Fp[1] / BW, Fp[2] / BW);
+    for (int i = 0; i < 3; i++) {
+        EXPECT_TRUE(tc[i] >= 0 && tc[i] < 0.01);
+        /* several body weights, no contact spike of 50-80 BW (the old contact's 81 BW) */
+        EXPECT_RANGE(Fp[i] / BW, 2.0, 40.0);
+        EXPECT_RANGE(tp[i] - tc[i], 0.002, 0.05); /* within the first 50 ms, not in the first 2 */
     }
-    fprintf(stderr,
-            "drop: largest normal force later than 10 ms after contact: %.2f BW at %.1f ms\n",
-            Flate / BW, 1e3 * (t_late - t_contact));
-    const double *xe = traj + (size_t)(nout - 1) * LO_NX;
-    fprintf(stderr,
-            "drop: BW = %.1f N; first contact at %.1f ms; peak total snow normal force %.2f BW "
-            "at %.1f ms after contact; at %.0f ms: knee angles %.1f / %.1f deg, hip velocity "
-            "normal to the slope %.2f m/s\n",
-            BW, 1e3 * t_contact, Fpeak / BW, 1e3 * (t_peak - t_contact), 1e3 * T,
-            xe[LO_Q_KNEE_R] / DEG, xe[LO_Q_KNEE_L] / DEG, xe[LO_X_QD + LO_Q_TRUNK_TY]);
-    EXPECT_TRUE(t_contact >= 0 && t_contact < 0.01);
-    EXPECT_TRUE(Fpeak / BW > 2.0); /* several body weights */
-    EXPECT_RANGE(t_peak - t_contact, 0.0, 0.06);
-    free(traj);
+    /* converged in the step: the peak changes by < 5 % from h = 1 to 0.25 ms and less from
+     * 0.5 to 0.25 ms, and its time by < 2 ms (the old contact: 73 -> 81 BW, 11 %) */
+    EXPECT_TRUE(fabs(Fp[0] - Fp[2]) < 0.05 * Fp[2]);
+    EXPECT_TRUE(fabs(Fp[1] - Fp[2]) < fabs(Fp[0] - Fp[2]) + 1e-9 * Fp[2]);
+    EXPECT_TRUE(fabs(tp[0] - tc[0] - (tp[2] - tc[2])) < 0.002);
     lo_model_destroy(m);
 }
 
