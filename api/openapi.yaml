@@ -16,7 +16,7 @@ security:
 paths:
   /:
     get:
-      summary: The dashboard (HTML), or the landing page with `Accept: application/json` or `?f=json`.
+      summary: 'The dashboard (HTML), or the landing page with Accept application/json or ?f=json.'
       security: []
       responses:
         '200':

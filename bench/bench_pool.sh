@@ -2,7 +2,9 @@
 # bench_pool.sh: worker-pool throughput on small jobs, 1 worker against 2. For each pool size,
 # starts landoptd on a fresh data dir, submits N selftest jobs (a real IPOPT solve each, about
 # 0.1 s) at once and times the first submission to the last finish; prints jobs/s and the
-# speed-up of 2 workers over 1 (aim: >= 1.8 on 2 idle cores).
+# speed-up of 2 workers over 1 (aim: >= 1.8 on 2 idle cores), and how many solves ran on average
+# (the sum of the jobs' run times over the wall time: the pool's own parallelism, whatever the
+# machine's load).
 # Usage: bench/bench_pool.sh [BUILD_DIR] [N]
 set -euo pipefail
 build=${1:-${LANDOPT_BUILD_DIR:-build}}
@@ -37,17 +39,24 @@ while True:
     st, f = req("GET", "/jobs?status=failed&limit=1")
     assert f["numberMatched"] == 0, f
     time.sleep(0.02)
-print("%.3f" % (time.time() - t0))
+wall = time.time() - t0
+from datetime import datetime
+def ts(x):
+    return datetime.strptime(x, "%Y-%m-%dT%H:%M:%S.%fZ").timestamp()
+st, d = req("GET", "/jobs?limit=1000")
+busy = sum(ts(j["finished"]) - ts(j["started"]) for j in d["jobs"])
+print("%.3f %.3f" % (wall, busy))
 PY
   kill $pid; wait $pid 2>/dev/null || true; pid=
 }
-t1=$(run 1)
-t2=$(run 2)
-python3 - "$n" "$t1" "$t2" <<'PY'
+r1=$(run 1)
+r2=$(run 2)
+python3 - "$n" $r1 $r2 "$(cut -d' ' -f1-3 /proc/loadavg)" <<'PY'
 import sys
-n, t1, t2 = int(sys.argv[1]), float(sys.argv[2]), float(sys.argv[3])
-print("pool throughput, %d selftest jobs:" % n)
-print("  1 worker : %6.2f s  %6.1f jobs/s" % (t1, n / t1))
-print("  2 workers: %6.2f s  %6.1f jobs/s" % (t2, n / t2))
-print("  speed-up : %.2fx" % (t1 / t2))
+n = int(sys.argv[1])
+t1, b1, t2, b2 = map(float, sys.argv[2:6])
+print("pool throughput, %d selftest jobs (load average at the end: %s):" % (n, sys.argv[6]))
+print("  1 worker : %6.2f s  %6.1f jobs/s  solves running on average %.2f" % (t1, n / t1, b1 / t1))
+print("  2 workers: %6.2f s  %6.1f jobs/s  solves running on average %.2f" % (t2, n / t2, b2 / t2))
+print("  speed-up : %.2fx (bounded by free cores: on a busy machine two solves share them)" % (t1 / t2))
 PY

@@ -120,6 +120,34 @@ def main():
     st, h, api = d.request("GET", "/api")
     check(st == 200 and api.startswith(b"openapi: 3"), "/api serves the OpenAPI document")
     paths = openapi_paths(api.decode())
+    try:  # a full YAML parse where PyYAML happens to be installed (the test needs only stdlib)
+        import yaml
+    except ImportError:
+        yaml = None
+    if yaml:
+        doc = yaml.safe_load(api)
+        full = {p: sorted(k.upper() for k in m if k in ("get", "post", "delete"))
+                for p, m in doc["paths"].items()}
+        check(full == {p: sorted(m) for p, m in paths.items()},
+              "the YAML parse agrees with the path scan")
+
+        def refs(o):
+            if isinstance(o, dict):
+                for k, v in o.items():
+                    if k == "$ref":
+                        x = doc
+                        for part in v[2:].split("/"):
+                            x = x[part]
+                    else:
+                        refs(v)
+            elif isinstance(o, list):
+                for v in o:
+                    refs(v)
+        try:
+            refs(doc)
+            check(True, "every $ref of openapi.yaml resolves")
+        except KeyError as e:
+            check(False, "openapi.yaml: unresolved $ref %s" % e)
     check(len(paths) >= 14, "openapi.yaml has %d paths" % len(paths))
     for p, methods in sorted(paths.items()):
         if "GET" not in methods:
