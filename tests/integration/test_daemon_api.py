@@ -221,8 +221,11 @@ def main():
     t0 = time.time()
     while d.status(victim)["status"] != "running" and time.time() - t0 < 30:
         time.sleep(0.05)
-    pids = [json.loads(l).get("pid") for l in open(d.log_path)
-            if l.startswith("{") and '"job started"' in l and victim in l]
+    pids, t0 = [], time.time()
+    while not pids and time.time() - t0 < 10:  # the line follows the fork, after "running"
+        pids = [json.loads(l).get("pid") for l in open(d.log_path)
+                if l.startswith("{") and '"job started"' in l and victim in l]
+        time.sleep(0.05)
     if check(bool(pids), "the log names the worker process of a job"):
         os.kill(pids[-1], signal.SIGKILL)
         fin = d.wait(victim, timeout=30)
