@@ -476,15 +476,17 @@ static void lo_slot_finish(lo_pool *p, lo_slot *s)
         snprintf(msg, sizeof msg, "result status: %s", rs);
     } else if (WIFSIGNALED(wst)) {
         int sig = WTERMSIG(wst);
-        snprintf(msg, sizeof msg, "the solve was killed by %s%s", lo_signal_describe(sig),
-                 p->cfg.memory_mb > 0 &&
-                         (sig == SIGSEGV || sig == SIGABRT || sig == SIGBUS || sig == SIGKILL)
-                     ? "; it may have hit the per-job memory limit"
-                     : "");
-        if (p->cfg.memory_mb > 0 && sig != SIGKILL) {
-            size_t k = strlen(msg);
-            snprintf(msg + k, sizeof msg - k, " (%ld MiB)", p->cfg.memory_mb);
-        }
+        int alloc = sig == SIGSEGV || sig == SIGABRT || sig == SIGBUS; /* a failed allocation */
+        snprintf(msg, sizeof msg, "the solve was killed by %s", lo_signal_describe(sig));
+        size_t k = strlen(msg);
+        if (alloc && p->cfg.memory_mb > 0)
+            snprintf(msg + k, sizeof msg - k,
+                     "; it may have hit the per-job memory limit (job_memory_mb = %ld MiB)",
+                     p->cfg.memory_mb);
+        else if (sig == SIGKILL)
+            snprintf(msg + k, sizeof msg - k,
+                     " from outside the daemon (an operator or the "
+                     "kernel's out-of-memory killer)");
     } else if (*s->child_error) {
         snprintf(msg, sizeof msg, "%s", s->child_error);
     } else {
