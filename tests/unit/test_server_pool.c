@@ -172,7 +172,7 @@ static void test_cancel_events_resolve(void)
     lo_events_sub *sub = lo_events_subscribe(ev, b, 0);
     ASSERT_TRUE(sub);
     lo_pool_kick(p);
-    int progress = 0, status = 0, final_seen = 0;
+    int progress = 0, status = 0, final_seen = 0, cancelled = 0;
     double t0 = lo_mono();
     while (lo_mono() - t0 < 10) {
         char *name = NULL, *data = NULL;
@@ -188,7 +188,10 @@ static void test_cancel_events_resolve(void)
         }
         free(name);
         free(data);
-        if (progress == 20) EXPECT_INT_EQ(lo_pool_cancel(p, b), 1);
+        if (progress >= 20 && !cancelled) {
+            EXPECT_INT_EQ(lo_pool_cancel(p, b), 1);
+            cancelled = 1;
+        }
     }
     lo_events_unsubscribe(sub);
     EXPECT_TRUE(progress >= 20);
