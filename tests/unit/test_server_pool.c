@@ -82,9 +82,9 @@ static void test_two_at_once_third_waits(void)
     lo_pool *p = make_pool(2, 60, 0);
     ASSERT_TRUE(p);
     char a[LO_JOB_ID_MAX], b[LO_JOB_ID_MAX], c[LO_JOB_ID_MAX];
-    submit("{\"steps\": 30, \"step_ms\": 20}", a);
-    submit("{\"steps\": 30, \"step_ms\": 20}", b);
-    submit("{\"steps\": 30, \"step_ms\": 20}", c);
+    submit("{\"steps\": 30, \"step_ms\": 40}", a);
+    submit("{\"steps\": 30, \"step_ms\": 40}", b);
+    submit("{\"steps\": 30, \"step_ms\": 40}", c);
     double t0 = lo_mono();
     lo_pool_kick(p);
     usleep(250000);
@@ -97,8 +97,8 @@ static void test_two_at_once_third_waits(void)
     EXPECT_RANGE(row.progress, 1, 99); /* progress reached the store */
     ASSERT_TRUE(wait_final(c, 10) >= 0);
     double total = lo_mono() - t0;
-    /* a and b in parallel (0.6 s), then c (0.6 s): well under the 1.8 s of a serial run */
-    EXPECT_RANGE(total, 1.1, 1.75);
+    /* a and b in parallel (1.2 s), then c (1.2 s): well under the 3.6 s of a serial run */
+    EXPECT_RANGE(total, 2.3, 3.3);
     EXPECT_STR_EQ(status_of(a, &row), "successful");
     EXPECT_INT_EQ(row.has_result, 1);
     EXPECT_STR_EQ(row.result_status, "optimal");
