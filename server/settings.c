@@ -248,10 +248,12 @@ void lo_settings_help(FILE *out, const char *prog)
             "landoptd, the landopt job service (HTTP API after OGC API - Processes; see /api).\n"
             "Starts with no configuration at all: http://127.0.0.1:8080, data in ./landopt-data,\n"
             "2 worker processes, no authentication (loopback only).\n\n"
-            "Every setting is a flag --NAME VALUE (or --NAME=VALUE), an environment variable\n"
-            "LANDOPT_NAME and a line 'NAME = VALUE' of the config file given by --config FILE or\n"
-            "LANDOPT_CONFIG ('#' comments). Flags override the environment, which overrides the\n"
-            "file, which overrides the defaults.\n\nSettings:\n",
+            "Every setting is a flag --NAME VALUE (or --NAME=VALUE; '-' or '_' in names), an\n"
+            "environment variable"
+            " LANDOPT_NAME and a line 'name = value' of the config file given by --config\n"
+            "FILE or LANDOPT_CONFIG ('#' comments, values may be double-quoted). Flags override\n"
+            "the environment, which overrides the file, which overrides the defaults.\n\n"
+            "Settings:\n",
             prog);
     for (const lo_setting_def *d = lo_settings_defs; d->name; d++) {
         char env[80] = "LANDOPT_";
@@ -259,7 +261,12 @@ void lo_settings_help(FILE *out, const char *prog)
         for (const char *c = d->name; *c && k + 1 < sizeof env; c++)
             env[k++] = (char)toupper((unsigned char)*c);
         env[k] = 0;
-        fprintf(out, "  --%-24s %s\n", d->name, d->doc);
+        char flag[64];
+        size_t f = 0;
+        for (const char *c = d->name; *c && f + 1 < sizeof flag; c++)
+            flag[f++] = *c == '_' ? '-' : *c;
+        flag[f] = 0;
+        fprintf(out, "  --%-24s %s\n", flag, d->doc);
         if (d->type == LO_SET_STR)
             fprintf(out, "  %-26s env %s, default \"%s\"\n", "", env, d->def);
         else

@@ -223,7 +223,7 @@ def main():
     for name in ["host", "port", "data", "workers", "tokens", "max_body_bytes", "max_json_depth",
                  "max_array_len", "max_nodes", "max_iter", "max_wall_s", "job_memory_mb",
                  "max_queued_per_owner", "retention_s", "conn_timeout_s", "sse_heartbeat_s"]:
-        check("--" + name in h.stdout and "LANDOPT_" + name.upper() in h.stdout,
+        check("--" + name.replace("_", "-") in h.stdout and "LANDOPT_" + name.upper() in h.stdout,
               "--help documents %s and LANDOPT_%s" % (name, name.upper()))
     r = subprocess.run([LANDOPTD, "--workers", "0"], capture_output=True, text=True, timeout=20)
     check(r.returncode == 2 and "workers" in r.stderr, "--workers 0 is refused (exit 2)")
