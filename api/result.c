@@ -307,7 +307,7 @@ int lo_result_summarize(json_t *result, lo_error *err)
         for (int i = 0; i < n; i++)
             if (val(grf, i) > LO_RESULT_TOUCHDOWN_BW) {
                 double tt = val(time, i);
-                if (i > 0) {
+                if (i > 0 && isfinite(val(grf, i - 1))) {
                     double g0 = val(grf, i - 1), g1 = val(grf, i);
                     double t0 = val(time, i - 1);
                     tt = t0 + (LO_RESULT_TOUCHDOWN_BW - g0) / (g1 - g0) * (tt - t0);

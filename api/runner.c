@@ -30,11 +30,12 @@
  * x g, equipment excluded), both knees' Fax, Fap, Ftf, Flig, F_ACL in N and BW, the tracked
  * angles in the paper's reporting convention (trunk lean forward from the true vertical = lean
  * forward from the slope normal + slope angle; hip flexion; knee flexion = -knee_angle; ankle
- * dorsiflexion), the data, and the stick figure. Node 0 has no accelerations of its own (the
- * collocation imposes no dynamics there; its xdot is interval 1's), so its joint moments and
- * knee loads, which need qddot, are null. Verification: lo_model_simulate integrates the
- * optimal excitations from the optimal first state with 4 backward-Euler substeps per interval;
- * the largest distance between that trajectory and the collocation one is reported.
+ * dorsiflexion), the data, and the stick figure. Node 0 has no dynamics of its own (the
+ * collocation imposes none there; its xdot is interval 1's, and the forces of its state act in no
+ * equation), so its joint moments, knee loads and snow forces are null. Verification:
+ * lo_model_simulate integrates the optimal excitations from the optimal first state with 4
+ * backward-Euler substeps per interval; the largest distance between that trajectory and the
+ * collocation one is reported.
  */
 #include "runner.h"
 
@@ -435,6 +436,77 @@ static void collect_estimate(const lo_param_info *info, void *ctx)
     json_array_append_new((json_t *)ctx, json_string(info->name));
 }
 
+/* Forward simulation of the optimal excitations from node `start` over the rest of the grid,
+ * LO_VERIFY_SUBSTEPS backward-Euler steps per interval; the largest distance from the
+ * collocation trajectory (body angles in deg, hip position in m). */
+static json_t *verify(skier_run *s, const lo_ocp_result *r, int start)
+{
+    const lo_job *job = s->job;
+    json_t *ver = json_object();
+    int n = r->n - start;
+    const double *tn = r->t + start, *un = r->u + (size_t)start * LO_NU;
+    const double *xn = r->x + (size_t)start * LO_NX;
+    int nsim = (n - 1) * LO_VERIFY_SUBSTEPS + 1;
+    double *ts = malloc((size_t)nsim * sizeof(double));
+    double *us = malloc((size_t)nsim * LO_NU * sizeof(double));
+    double *xs = malloc((size_t)nsim * LO_NX * sizeof(double));
+    if (ts && us && xs) {
+        for (int i = 0; i < n - 1; i++)
+            for (int sub = 0; sub < LO_VERIFY_SUBSTEPS; sub++) {
+                int k = i * LO_VERIFY_SUBSTEPS + sub;
+                ts[k] = tn[i] + (tn[i + 1] - tn[i]) * sub / LO_VERIFY_SUBSTEPS;
+                /* the control of interval i+1: backward Euler u_{i+1}, midpoint the mean */
+                double *uk = us + (size_t)(k + 1) * LO_NU;
+                const double *ua = un + (size_t)i * LO_NU, *ub = ua + LO_NU;
+                for (int j = 0; j < LO_NU; j++)
+                    uk[j] = job->s.scheme == LO_SCHEME_MIDPOINT ? 0.5 * (ua[j] + ub[j]) : ub[j];
+            }
+        ts[nsim - 1] = tn[n - 1];
+        memcpy(us, un, LO_NU * sizeof(double));
+        lo_error se;
+        lo_error_clear(&se);
+        double t0 = now_s();
+        int rc = lo_model_simulate(s->model, xn, ts, nsim, us, xs, &se);
+        double qang = 0, qpos = 0, tq = tn[0];
+        int reached = 0;
+        for (int i = 0; i < n; i++) {
+            const double *xc = xn + (size_t)i * LO_NX;
+            const double *xv = xs + (size_t)i * LO_VERIFY_SUBSTEPS * LO_NX;
+            if (rc && i > 0) break; /* only up to where the simulation got */
+            reached = i;
+            for (int c = 0; c < LO_JOB_NBODY; c++) {
+                int q = lo_job_body_coords[c];
+                double d = fabs(xv[q] - xc[q]);
+                if (q == LO_Q_TRUNK_TX || q == LO_Q_TRUNK_TY) {
+                    qpos = fmax(qpos, d);
+                } else if (d > qang) {
+                    qang = d;
+                    tq = tn[i];
+                }
+            }
+        }
+        char method[200];
+        snprintf(method, sizeof method,
+                 "lo_model_simulate: backward Euler with Newton/KLU, %d substeps per interval, "
+                 "the optimal excitations held per interval, from node %d",
+                 LO_VERIFY_SUBSTEPS, start);
+        json_object_set_new(ver, "method", json_string(method));
+        json_object_set_new(ver, "max_q_drift_deg", json_real(qang * 180.0 / LO_PI));
+        json_object_set_new(ver, "max_q_drift_time_s", json_real(tq));
+        json_object_set_new(ver, "max_trunk_drift_m", json_real(qpos));
+        json_object_set_new(ver, "simulate_s", json_real(now_s() - t0));
+        json_object_set_new(ver, "completed", json_boolean(rc == 0));
+        if (rc) {
+            json_object_set_new(ver, "message", json_string(se.text));
+            json_object_set_new(ver, "compared_until_s", json_real(tn[reached]));
+        }
+    }
+    free(ts);
+    free(us);
+    free(xs);
+    return ver;
+}
+
 /* The document of one stage from the solver's result. */
 static json_t *stage_document(skier_run *s, const lo_ocp_result *r, const char *name, double weight)
 {
@@ -479,12 +551,14 @@ static json_t *stage_document(skier_run *s, const lo_ocp_result *r, const char *
                 row[NMF + j] = out->net_moment[mom_coord[j]] *
                                lo_model_paper_moment_sign(mom_coord[j]) / p->body_mass;
             double *sn = row + NMF + NMOM;
-            sn[0] = out->snow_force[0][1] / s->bw;
-            sn[1] = out->snow_force[1][1] / s->bw;
-            sn[2] = sn[0] + sn[1];
-            sn[3] = out->snow_force[0][0] / s->bw;
-            sn[4] = out->snow_force[1][0] / s->bw;
-            sn[5] = sn[3] + sn[4];
+            if (k > 0) {
+                sn[0] = out->snow_force[0][1] / s->bw;
+                sn[1] = out->snow_force[1][1] / s->bw;
+                sn[2] = sn[0] + sn[1];
+                sn[3] = out->snow_force[0][0] / s->bw;
+                sn[4] = out->snow_force[1][0] / s->bw;
+                sn[5] = sn[3] + sn[4];
+            }
             json_t *pts = json_array();
             for (int b = 0; b < LO_NBODY; b++)
                 for (int e = 0; e < 2; e++)
@@ -563,64 +637,11 @@ static json_t *stage_document(skier_run *s, const lo_ocp_result *r, const char *
         add_series(series, units, nm, lo_coord_unit(i), a);
     }
 
-    /* verification: forward simulation of the optimal excitations */
-    json_t *ver = json_object();
-    int nsim = (n - 1) * LO_VERIFY_SUBSTEPS + 1;
-    double *ts = malloc((size_t)nsim * sizeof(double));
-    double *us = malloc((size_t)nsim * LO_NU * sizeof(double));
-    double *xs = malloc((size_t)nsim * LO_NX * sizeof(double));
-    if (ts && us && xs) {
-        for (int i = 0; i < n - 1; i++)
-            for (int sub = 0; sub < LO_VERIFY_SUBSTEPS; sub++) {
-                int k = i * LO_VERIFY_SUBSTEPS + sub;
-                ts[k] = r->t[i] + (r->t[i + 1] - r->t[i]) * sub / LO_VERIFY_SUBSTEPS;
-                /* the control of interval i+1: backward Euler u_{i+1}, midpoint the mean */
-                double *uk = us + (size_t)(k + 1) * LO_NU;
-                const double *ua = r->u + (size_t)i * LO_NU, *ub = ua + LO_NU;
-                for (int j = 0; j < LO_NU; j++)
-                    uk[j] = job->s.scheme == LO_SCHEME_MIDPOINT ? 0.5 * (ua[j] + ub[j]) : ub[j];
-            }
-        ts[nsim - 1] = r->t[n - 1];
-        memcpy(us, r->u, LO_NU * sizeof(double));
-        lo_error se;
-        lo_error_clear(&se);
-        double t0 = now_s();
-        int rc = lo_model_simulate(s->model, r->x, ts, nsim, us, xs, &se);
-        double qang = 0, qpos = 0, tq = 0;
-        int reached = 0;
-        for (int i = 0; i < n; i++) {
-            const double *xc = r->x + (size_t)i * LO_NX;
-            const double *xv = xs + (size_t)i * LO_VERIFY_SUBSTEPS * LO_NX;
-            if (rc && se.code && i > 0) break; /* only up to where the simulation got */
-            reached = i;
-            for (int c = 0; c < LO_JOB_NBODY; c++) {
-                int q = lo_job_body_coords[c];
-                double d = fabs(xv[q] - xc[q]);
-                if (q == LO_Q_TRUNK_TX || q == LO_Q_TRUNK_TY) {
-                    qpos = fmax(qpos, d);
-                } else if (d > qang) {
-                    qang = d;
-                    tq = r->t[i];
-                }
-            }
-        }
-        json_object_set_new(ver, "method",
-                            json_string("lo_model_simulate: backward Euler with Newton/KLU, 4 "
-                                        "substeps per interval, the optimal excitations held "
-                                        "per interval, from the optimal first state"));
-        json_object_set_new(ver, "max_q_drift_deg", json_real(qang * 180.0 / LO_PI));
-        json_object_set_new(ver, "max_q_drift_time_s", json_real(tq));
-        json_object_set_new(ver, "max_trunk_drift_m", json_real(qpos));
-        json_object_set_new(ver, "simulate_s", json_real(now_s() - t0));
-        json_object_set_new(ver, "completed", json_boolean(rc == 0));
-        if (rc) {
-            json_object_set_new(ver, "message", json_string(se.text));
-            json_object_set_new(ver, "compared_until_s", json_real(r->t[reached]));
-        }
-    }
-    free(ts);
-    free(us);
-    free(xs);
+    /* verification: forward simulation of the optimal excitations, from node 0 (the optimal
+     * initial state) and from node 1 (the first state the discrete dynamics govern: with
+     * backward Euler the forces at node 0 act in no equation) */
+    json_t *ver = verify(s, r, 0);
+    if (n > 2) json_object_set_new(ver, "from_node_1", verify(s, r, 1));
 
     /* provenance */
     char mh[17], dh[17];
@@ -828,10 +849,18 @@ int lo_job_run(const lo_job *job, const lo_run_hooks *hooks, json_t **result, lo
         const char *status = json_string_value(json_object_get(cmp, "status"));
         if ((int)json_array_size(stages) < job->nsweep && !strcmp(status, "optimal"))
             status = "failed";
-        *result = json_pack("{s:s,s:s,s:s,s:O,s:o,s:o,s:O}", "format", "landopt-result/1",
-                            "process", job->process, "status", status, "message",
-                            json_object_get(last, "message"), "stages", stages, "summary", cmp,
-                            "provenance", json_object_get(last, "provenance"));
+        char msg[512] = "";
+        for (size_t k = 0; k < json_array_size(stages); k++) {
+            json_t *st = json_array_get(stages, k);
+            size_t used = strlen(msg);
+            snprintf(msg + used, sizeof msg - used, "%s%s: %s", k ? "; " : "",
+                     json_string_value(json_object_get(st, "name")),
+                     json_string_value(json_object_get(st, "message")));
+        }
+        *result =
+            json_pack("{s:s,s:s,s:s,s:s,s:o,s:o,s:O}", "format", "landopt-result/1", "process",
+                      job->process, "status", status, "message", msg, "stages", stages, "summary",
+                      cmp, "provenance", json_object_get(last, "provenance"));
     }
     if (!*result) return lo_error_set(err, LO_ENOMEM, "", "out of memory");
     return 0;

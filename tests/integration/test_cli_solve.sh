@@ -122,7 +122,8 @@ assert d["status"] in ("optimal", "acceptable"), d["status"]
 v = d["verification"]
 assert v["completed"] and v["max_q_drift_deg"] < 2.0 and v["max_trunk_drift_m"] < 0.01, v
 assert max(d["summary"]["rmsd_deg"].values()) < 2.0, d["summary"]["rmsd_deg"]
-assert max(d["series"]["snow/total_normal_bw"]) < 0.1  # in the air
+assert max(x for x in d["series"]["snow/total_normal_bw"] if x is not None) < 0.1  # in the air
+assert d["series"]["snow/total_normal_bw"][0] is None  # node 0 has no dynamics
 print("flight: %s, %d iterations, drift %.3f deg" % (d["status"], d["solver"]["iterations"],
                                                      v["max_q_drift_deg"]))
 PY
