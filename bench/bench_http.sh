@@ -4,8 +4,9 @@
 # port), runs one selftest for a finished job to read, starts two long skier solves so both
 # workers are busy, then drives GET /jobs/{id} and GET /jobs/{id}/results with wrk (fixed
 # connection count; Debian's wrk has no -R), printing wrk's rate and latency distribution.
-# With one connection the rate is what one closed-loop client gets (about the 1000 req/s of the
-# aim); more connections show the saturated rate and its queueing latency.
+# First a paced run near the aim's 1000 req/s (wrk's Lua delay(): 4 connections, 4 ms between
+# requests), then closed-loop runs: one connection is what one eager client gets, more
+# connections show the saturated rate and its queueing latency.
 # Usage: bench/bench_http.sh [BUILD_DIR] [SECONDS] ["CONNECTION COUNTS"]
 set -euo pipefail
 build=${1:-${LANDOPT_BUILD_DIR:-build}}
@@ -32,7 +33,11 @@ job track "$long" >/dev/null
 sleep 1
 echo "workers busy: $(curl -fs "$url/metrics" | awk '/^landopt_workers_busy/ {print $2}') of 2"
 echo "result size: $(curl -fs "$url/jobs/$id/results" | wc -c) bytes"
+# paced load near 1000 req/s: 4 connections, each waiting 4 ms between requests (wrk's delay())
+printf 'function delay()\n  return 4\nend\n' >"$tmp/pace.lua"
 for path in "/jobs/$id" "/jobs/$id/results"; do
+  echo "== GET $path  paced: 4 connections, 4 ms apart (about 1000 req/s), ${secs}s"
+  wrk -t2 -c4 -d"${secs}s" --latency -s "$tmp/pace.lua" "$url$path" | grep -E "Requests/sec|50%|90%|99%|Non-2xx"
   for c in $conns; do
     t=2; [[ $c -lt 2 ]] && t=1
     echo "== GET $path  ($c connections, $t threads, ${secs}s)"
