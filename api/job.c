@@ -72,6 +72,10 @@ static const lo_setting_info settings[] = {
      "time of initial ground contact t_c in the data's time (the data put it at 0)"},
     {"constraints", "initial_hip", LO_SET_BOOL, OFF(initial_hip), 1, 0, 1, NULL, "",
      "eq. 3c: the hip (trunk_tx, trunk_ty) at the first node equals the data"},
+    {"constraints", "initial_ski", LO_SET_BOOL, OFF(initial_ski), 1, 0, 1, NULL, "",
+     "the ski joints are straight and at rest in bending (angles and rates 0) at the first "
+     "node: the skis are unloaded in flight; without it the optimiser can start from folded, "
+     "whipping skis"},
     {"grid", "t0", LO_SET_DOUBLE, OFF(t0), -0.1, -10.0, 10.0, NULL, "s", "first node time"},
     {"grid", "t1", LO_SET_DOUBLE, OFF(t1), 0.27, -10.0, 10.0, NULL, "s", "last node time"},
     {"grid", "nodes", LO_SET_INT, OFF(nodes), 60, 3, LO_OCP_MAX_NODES, NULL, "",

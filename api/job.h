@@ -37,20 +37,21 @@ enum lo_job_source {
 
 /* The flat settings of a job: one field per row of the table in job.c. */
 typedef struct lo_job_settings {
-    double w_tracking;        /* weight of J1 (eq. 4) [-] */
-    double w_effort;          /* w_mus of J2 (eq. 5) [-] */
-    double w_acl;             /* w of J_acl (eq. 9) [-] */
-    double w_reg;             /* weight of the regularisation [-] */
-    int reg_kind;             /* enum lo_reg_kind: LO_REG_DU (excitation changes) or LO_REG_XDOT */
-    double acl_c;             /* c of eq. 10 [N] */
-    double acl_window_s;      /* Delta t of eq. 10 [s] */
-    double touchdown_s;       /* t_c of eq. 10, in the data's time [s] */
-    int initial_hip;          /* eq. 3c on (1) or off (0) */
-    double t0, t1;            /* grid ends [s] */
-    int nodes;                /* grid nodes [-] */
-    int scheme;               /* enum lo_ocp_scheme */
-    double touchdown_refine;  /* node density factor around touchdown [-], 1 = uniform */
-    double guess_activation;  /* activations and excitations of the data guess [-] */
+    double w_tracking;       /* weight of J1 (eq. 4) [-] */
+    double w_effort;         /* w_mus of J2 (eq. 5) [-] */
+    double w_acl;            /* w of J_acl (eq. 9) [-] */
+    double w_reg;            /* weight of the regularisation [-] */
+    int reg_kind;            /* enum lo_reg_kind: LO_REG_DU (excitation changes) or LO_REG_XDOT */
+    double acl_c;            /* c of eq. 10 [N] */
+    double acl_window_s;     /* Delta t of eq. 10 [s] */
+    double touchdown_s;      /* t_c of eq. 10, in the data's time [s] */
+    int initial_hip;         /* eq. 3c on (1) or off (0) */
+    int initial_ski;         /* ski joints straight and at rest at the first node (1) or free (0) */
+    double t0, t1;           /* grid ends [s] */
+    int nodes;               /* grid nodes [-] */
+    int scheme;              /* enum lo_ocp_scheme */
+    double touchdown_refine; /* node density factor around touchdown [-], 1 = uniform */
+    double guess_activation; /* activations and excitations of the data guess [-] */
     double guess_smoothing_s; /* kernel width of the data smoothing for the guess [s], 0: spline */
 } lo_job_settings;
 

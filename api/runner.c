@@ -5,7 +5,10 @@
  *   model     the base parameters loaded once by lo_runner_init, with the job's overrides;
  *   grid      t0..t1 with `nodes` nodes, denser by touchdown_refine in [tc - 0.01, tc + max(window,
  *             0.1)] s (lo_ocp_grid_refined), touchdown tc = acl.touchdown_s;
- *   bounds    0 <= u <= 1 (eq. 3b), 0 <= a <= 1, 0.2 <= lce <= 2.5 Lceopt;
+ *   bounds    0 <= u <= 1 (eq. 3b), 0 <= a <= 1, 0.2 <= lce <= 2.5 Lceopt, |ski joint| <= 0.5
+ *             rad; with constraints.initial_ski (default) the ski joints are straight and at rest
+ *             at the first node (without it the optimiser started from folded, whipping skis:
+ *             179 deg at a ski joint and 9000 BW of snow force at t0);
  *   eq. 3c    read as: the hip position (trunk_tx and trunk_ty, the trunk's origin at the hip) at
  *             the first node t0, where the simulation begins, equals the data there. The paper
  *             writes t = 0 but explains it as "the initial position of the hip ... at the
@@ -57,7 +60,8 @@
 #define LO_PI              3.14159265358979323846
 #define LO_LCE_MIN         0.2 /* fibre length bounds [Lceopt] */
 #define LO_LCE_MAX         2.5
-#define LO_VERIFY_SUBSTEPS 4 /* forward-simulation steps per collocation interval */
+#define LO_SKI_JOINT_MAX   0.5 /* |ski joint angle| bound [rad]: a ski bends a few degrees */
+#define LO_VERIFY_SUBSTEPS 4   /* forward-simulation steps per collocation interval */
 
 static int apply_overrides(const json_t *overrides, const char *pointer, lo_model_params *p,
                            lo_error *err)
@@ -410,6 +414,15 @@ static int setup_skier(skier_run *s, const lo_job *job, lo_error *err)
                                                            js->reg_kind ? LO_REG_XDOT : LO_REG_DU,
                                                            0, NULL, err)) < 0)
         return term;
+    /* ski joints within a physical range everywhere, and straight and at rest at the first
+     * node (the skis are unloaded in the air) */
+    for (int j = LO_Q_SKI_R_J1; j < LO_NQ && !rc; j++)
+        rc = lo_ocp_set_bounds(s->ocp, -1, LO_X_Q + j, -LO_SKI_JOINT_MAX, LO_SKI_JOINT_MAX, err);
+    for (int j = LO_Q_SKI_R_J1; js->initial_ski && j < LO_NQ && !rc; j++) {
+        rc = lo_ocp_fix(s->ocp, 0, LO_X_Q + j, 0.0, err);
+        if (!rc) rc = lo_ocp_fix(s->ocp, 0, LO_X_QD + j, 0.0, err);
+    }
+    if (rc) return rc;
     /* eq. 3c: hip position at the first node = data */
     if (js->initial_hip) {
         double v;
@@ -787,6 +800,9 @@ int lo_job_run(const lo_job *job, const lo_run_hooks *hooks, json_t **result, lo
         lo_result_traj_cleanup(&pt);
     }
     lo_result_traj_cleanup(&warm);
+    if (!rc && job->s.initial_ski)
+        for (int j = LO_Q_SKI_R_J1; j < LO_NQ; j++)
+            s.gx[LO_X_Q + j] = s.gx[LO_X_QD + j] = 0.0; /* node 0 agrees with the fixed values */
     if (!rc && have_posture) rc = fix_posture(&s, posture, err);
     if (rc) {
         skier_cleanup(&s);
