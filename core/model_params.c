@@ -26,17 +26,20 @@
  *   deg, knee -160..5 deg). No ankle limit: the boot restrains the ankle.
  * - Boot [E] (3.4): forward 7 N m/deg beyond a neutral lean of 15 deg, unloading at 60 %, rear
  *   35 N m/deg after 3 deg of free play, blend speed 0.1 rad/s, smoothing 1 deg.
- * - Snow contact [E] (3.3, /work/notes/contact.md): 1e5 N/m per segment. This is not the snow
+ * - Snow contact [E] (3.3, snow.h): 1e5 N/m per segment. This is not the snow
  *   alone (a race piste's hardness gives 1.5e6-1.5e7 N/m per segment, under 1 mm at 7 BW) but
  *   everything in series between the rigid skeleton and the snow that the rigid bodies leave out:
  *   heel pad, liner, boot sole, binding and plate, the ski's local flattening and the snow; it is
  *   gait2d's contact stiffness per point (1e5 N/m, gait2d_parameters.md 4.1), which plays the
  *   same lumped role for a shod foot. With 1e6 N/m the 1.29 m drop gave an 81 BW spike 0.5 ms
  *   after contact (the equipment masses and the rigid leg column hitting a stiff spring) and
- *   step-dependent chatter; with 1e5 N/m the peak is ~28 BW at ~8 ms with ~35 mm of lumped
- *   deformation, converged in the step (still well above the paper's 6.92 BW: contact.md says
- *   why). Hunt-Crossley 0.75 s/m saturating at 0.5 m/s (rate factor 0.625..1.375; unsaturated,
- *   it multiplied the force by 4.8 at 5 m/s and pulled points leaving faster than 1.33 m/s),
+ *   step-dependent chatter; with 1e5 N/m the peak is ~30 BW at ~7 ms with ~30 mm of lumped
+ *   deformation, converged in the step (still well above the paper's 6.92 BW, an optimised
+ *   landing: the open-loop drop's rigid leg column, not the contact, sets it). Hunt-Crossley
+ *   1.5 s/m [E] (above 3.3's 0.5-1: the lumped heel pad, liner and compacting snow are well
+ *   damped, and with 1.0 the standing skier on the 10x softer contact does not settle within
+ *   1 s), saturating at 0.5 m/s (rate factor 0.25..1.75; unsaturated, 0.75 s/m multiplied the
+ *   force by 4.75 at 5 m/s and pulled points leaving faster than 1.33 m/s),
  *   smoothing 0.2 mm (the attraction in the air, k y0^2/(4y), is ~3e-3 N per point at 0.3 m),
  *   mu 0.05, friction speed scale 0.1 m/s (skis slide at 20-30 m/s, so tanh(vx/v0) is 1).
  * - Slope 26 deg [E/D]: the paper's trunk lean of 54.9 deg to the vertical against a trunk about
@@ -280,15 +283,17 @@ static const param_def defs[] = {
     {"snow.stiffness", 0, 1, OFF(snow.stiffness), 1e3, 1e9, "N/m",
      "[E] lumped series compliance (snow + ski + plate/binding + boot sole/liner + heel pad) as "
      "gait2d's contact stiffness per point (gait2d_parameters.md 4.1); snow alone would be "
-     "1.5e6-1.5e7 (acl_and_ski_parameters.md 3.3); /work/notes/contact.md",
+     "1.5e6-1.5e7 (acl_and_ski_parameters.md 3.3); see snow.h",
      1,
-     "normal contact stiffness per ski segment (default 1e5: ~0.5 mm standing, ~35 mm at the "
+     "normal contact stiffness per ski segment (default 1e5: ~0.5 mm standing, ~30 mm at the "
      "peak of the 1.29 m drop)"},
-    {"snow.damping", 0, 1, OFF(snow.damping), 0, 10, "s/m", SNOW33, 1,
-     "Hunt-Crossley damping c: Fy = k d (1 + c vs tanh(-vy/vs)), i.e. k d (1 - c vy) when slow"},
+    {"snow.damping", 0, 1, OFF(snow.damping), 0, 10, "s/m",
+     "[E] acl_and_ski_parameters.md 3.3 gives 0.5-1; 1.5 for the well-damped lumped contact "
+     "(snow.h)",
+     1, "Hunt-Crossley damping c: Fy = k d (1 + c vs tanh(-vy/vs)), i.e. k d (1 - c vy) when slow"},
     {"snow.damping_speed", 0, 1, OFF(snow.damping_speed), 1e-3, 100, "m/s",
-     "[E] saturation of the Hunt-Crossley rate factor at 1 +- c vs (0.625..1.375 by default) "
-     "instead of 4.8 at a 5 m/s impact; /work/notes/contact.md",
+     "[E] saturation of the Hunt-Crossley rate factor at 1 +- c vs (0.25..1.75 by default) "
+     "instead of 4.75 at a 5 m/s impact (no pull when leaving); see snow.h",
      1,
      "speed vs at which the damping saturates; damping x damping_speed must stay below 1 (a "
      "point leaving the snow is never pulled)"},

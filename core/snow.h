@@ -1,8 +1,7 @@
 /*
  * snow.h: the force of the snow on one ski segment's contact point (Heinrich et al. 2014's
  * penetration force and Coulomb friction; gait2d's smoothing, shared/reference/gait2d_parameters.md
- * 4.1; numbers acl_and_ski_parameters.md 3.3, estimates; choice of law and numbers:
- * /work/notes/contact.md).
+ * 4.1; numbers acl_and_ski_parameters.md 3.3, estimates).
  *
  * y is the point's height above the snow surface (slope frame, y = 0 the surface, negative when
  * penetrating) [m], vx, vy its velocity [m/s]. With r = sqrt(y^2 + y0^2):
@@ -15,6 +14,19 @@
  * for) resists a 5 m/s impact at most (1 + c vs) times its static stiffness, not (1 + 5c) times,
  * and a point leaving the snow fast is never pulled back (g >= 1 - c vs > 0; the parameter
  * check requires c vs < 1). Energy dissipated per cycle is k d (g - 1) vy, always >= 0.
+ *
+ * What the contact stands for: not the snow alone (a race piste's hardness, Moessner et al., gives
+ * 1.5e6-1.5e7 N/m per segment, under 1 mm at 7 BW) but everything in series between the rigid
+ * skeleton and the snow that rigid bodies leave out: heel pad and liner, boot sole, binding and
+ * plate, the ski's local flattening, soft-tissue motion, then the snow. The default stiffness
+ * (1e5 N/m per segment) is gait2d's contact stiffness per point, which plays the same lumped role
+ * for a shod foot. With the snow's own 1e6 N/m and the unsaturated factor (4.75 at 5 m/s), a
+ * 1.29 m drop gave an 81 BW spike 0.5 ms after contact that grew as the step shrank (the
+ * equipment masses and the rigid leg column hitting a stiff spring); now ~30 BW at ~7 ms with
+ * ~30 mm of lumped deformation, the same to 5 % from h = 1 to 0.1 ms (test_model_simulate).
+ * A force-capped (crushing) snow was tried and not adopted: without a history state it is
+ * reversible, and it lowered the peak only at 45-85 mm of penetration.
+ *
  * energy = k P(y) + k_lin y^2/2 [J] is the exact potential of the elastic part k d - k_lin y,
  * P(y) = -int_0^y d = (y^2/2 - (y r + y0^2 ln((y + r)/y0))/2)/2, zero at the surface; in the air
  * it is slightly negative (about -k y0^2 (ln(2y/y0) + 1/2)/4), which energy checks must include.

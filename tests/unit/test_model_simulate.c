@@ -343,7 +343,7 @@ static void drop_run(lo_model *m, const double *x0, double a, double h, int prin
     free(traj);
 }
 
-/* The drop of issue #3. With the lumped contact (snow.c, /work/notes/contact.md) the peak is
+/* The drop of issue #3. With the lumped contact (snow.h) the peak is
  * ~30 BW about 7 ms after contact: the impact of the leg acting as a rigid column (the knee does
  * not start to flex for ~10 ms, the thigh's axis takes the hip's 5 m/s), not a contact spike.
  * The old stiff contact (1e6 N/m, unsaturated Hunt-Crossley) gave 81 BW at 0.5 ms, growing as
