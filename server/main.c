@@ -66,6 +66,12 @@ int main(int argc, char **argv)
         fprintf(stderr, "landoptd: log_level must be debug, info, warn or error\n");
         return 2;
     }
+    /* the one rule the table's ranges cannot say: 0 (no limit) or at least 256 MiB */
+    if (srv.cfg.job_memory_mb > 0 && srv.cfg.job_memory_mb < 256) {
+        fprintf(stderr, "landoptd: job_memory_mb must be 0 (no limit) or at least 256 MiB: "
+                        "OpenBLAS reserves 128 MiB per solve and spins when it cannot\n");
+        return 2;
+    }
     srv.started = lo_mono();
     lo_server_limits(&srv);
     srv.engine = lo_engine_landopt();

@@ -223,8 +223,18 @@ static void lo_child_main(lo_pool *p, const lo_job *job, json_t *refs, int wfd,
     for (int fd = 4; fd < 1024; fd++)
         close(fd);
     if (p->cfg.memory_mb > 0) {
+        /* the limit is on top of what the child already maps (the daemon's libraries, its
+         * threads' stacks and malloc arenas, the model), so job_memory_mb is what the solve
+         * itself may add, whatever the daemon's own size */
+        unsigned long pages = 0;
+        FILE *f = fopen("/proc/self/statm", "r");
+        if (f) {
+            if (fscanf(f, "%lu", &pages) != 1) pages = 0;
+            fclose(f);
+        }
         struct rlimit rl;
-        rl.rlim_cur = rl.rlim_max = (rlim_t)p->cfg.memory_mb * 1024 * 1024;
+        rl.rlim_cur = rl.rlim_max =
+            (rlim_t)pages * (rlim_t)sysconf(_SC_PAGESIZE) + (rlim_t)p->cfg.memory_mb * 1024 * 1024;
         setrlimit(RLIMIT_AS, &rl);
     }
     if (p->cfg.nice > 0 && setpriority(PRIO_PROCESS, 0, p->cfg.nice) != 0) {

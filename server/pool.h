@@ -8,8 +8,8 @@
  *
  * Child protocol (one line each, on a pipe): "P <progress JSON>", "R <result JSON>",
  * "E <error JSON>". The cancel flag is one int in a MAP_SHARED page that the child's IPOPT
- * callback polls. The child sets RLIMIT_AS to memory_mb and PR_SET_PDEATHSIG to SIGKILL, so a
- * killed daemon leaves no orphan solves behind (their jobs are re-queued at restart).
+ * callback polls. The child sets RLIMIT_AS to its size plus memory_mb, and PR_SET_PDEATHSIG to
+ * SIGKILL, so a killed daemon leaves no orphan solves behind (their jobs are re-queued at restart).
  */
 #ifndef LO_POOL_H
 #define LO_POOL_H

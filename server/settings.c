@@ -52,7 +52,9 @@ static const lo_setting_def lo_settings_defs[] = {
     I(max_samples, "100000", 2, 100000000, "samples", "Samples per tracking signal."),
     I(max_sweep, "64", 1, 10000, "weights", "Weights in one sweep job."),
     L(max_content_bytes, "4194304", 0, 1073741824, "bytes", "Inline tracking-file content."),
-    L(job_memory_mb, "4096", 0, 1048576, "MiB", "Address space per solve (RLIMIT_AS); 0: none."),
+    L(job_memory_mb, "4096", 0, 1048576, "MiB",
+      "Address space a solve may add to the daemon's (RLIMIT_AS); 0: none, else at least 256 "
+      "(OpenBLAS alone reserves 128 MiB and spins when it cannot)."),
     I(job_nice, "10", 0, 19, "",
       "Niceness of a solve, so HTTP requests stay fast while every worker solves."),
     I(max_queued_per_owner, "100", 1, 1000000, "jobs",

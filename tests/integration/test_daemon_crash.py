@@ -3,12 +3,14 @@
 data directory and port: no accepted job is lost, every one ends successful, no result is lost
 or duplicated, results fetched before the crash are unchanged, the jobs that were running were
 started again (attempts 2), and the killed daemon's solves died with it (the port is free at
-once and no orphan keeps solving: PR_SET_PDEATHSIG).
+once and no orphan keeps solving: PR_SET_PDEATHSIG). Then the wall-time limit on a real solve
+(failed with the reason, the partial result kept) and the memory-limit floor.
 """
 import json
 import os
 import signal
 import sqlite3
+import subprocess
 import sys
 import time
 
@@ -90,6 +92,21 @@ def main():
     check(n_res == (40, 40) and orphans == 0, "40 results, one per job (%s)" % (n_res,))
     check(ok == 40, "every stored result is an optimal selftest result")
     check(d2.stop() == 0, "the restarted daemon stops cleanly")
+
+    # the wall-time limit on a real solve: cancel through IPOPT, failed with the reason
+    d3 = Daemon("walltime", "--workers", "1", "--max-wall-s", "2", "--kill-grace-s", "2").start()
+    j = d3.submit("track", {"grid": {"t0": -0.1, "t1": 0.06, "nodes": 8},
+                            "solver": {"max_iter": 5000}})
+    t0 = time.time()
+    fin = d3.wait(j, timeout=60)
+    took = time.time() - t0
+    check(fin["status"] == "failed" and "wall-time limit of 2 s" in fin["message"] and took < 10,
+          "max_wall_s 2: failed after %.1f s: %r" % (took, fin["message"]))
+    st, _, res = d3.json("GET", "/jobs/%s/results" % j)
+    check(st == 200 and res["status"] == "cancelled", "the partial result is kept (cancelled)")
+    r = subprocess.run([LANDOPTD, "--job-memory-mb", "100"], capture_output=True, text=True,
+                       timeout=20)
+    check(r.returncode == 2 and "256" in r.stderr, "job_memory_mb 100 is refused")
     done("test_daemon_crash")
 
 
