@@ -194,7 +194,13 @@ paths:
         First event `status` (the status document), then `progress` events (stage, iteration,
         objective, inf_pr, inf_du, elapsed_s, fraction, progress 0-100) and `status` events on
         every state change; the stream ends after the final status. A comment line
-        (`: heartbeat`) every sse_heartbeat_s seconds keeps it alive.
+        (`: heartbeat`) every sse_heartbeat_s seconds keeps it alive. Events carry `id:`
+        sequence numbers; a reconnect with `Last-Event-ID` resumes after that event (of the
+        last 256 kept per job).
+      parameters:
+        - name: Last-Event-ID
+          in: header
+          schema: {type: integer, minimum: 0}
       responses:
         '200':
           description: Event stream.

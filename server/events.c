@@ -154,6 +154,19 @@ lo_events_sub *lo_events_subscribe(lo_events *h, const char *job_id, int from_no
     return s;
 }
 
+lo_events_sub *lo_events_subscribe_after(lo_events *h, const char *job_id, long after)
+{
+    lo_events_sub *s = lo_events_subscribe(h, job_id, 0);
+    if (!s) return NULL;
+    pthread_mutex_lock(&h->mu);
+    long want = after + 1;
+    if (want < s->ch->first) want = s->ch->first;
+    if (want > s->ch->next) want = s->ch->next;
+    s->next = want;
+    pthread_mutex_unlock(&h->mu);
+    return s;
+}
+
 void lo_events_unsubscribe(lo_events_sub *s)
 {
     if (!s) return;

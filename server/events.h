@@ -26,6 +26,10 @@ void lo_events_publish(lo_events *h, const char *job_id, const char *name, const
 
 /* Subscribes to a job's channel (creating it); from_now: skip events already kept. */
 lo_events_sub *lo_events_subscribe(lo_events *h, const char *job_id, int from_now);
+/* Subscribes to resume after event `after` (an SSE Last-Event-ID): kept events with a larger
+ * sequence number come first; an id beyond the channel's (e.g. from before a restart) means
+ * "from now". */
+lo_events_sub *lo_events_subscribe_after(lo_events *h, const char *job_id, long after);
 void lo_events_unsubscribe(lo_events_sub *s);
 
 /* Next event: 1 and *name and *data (new, malloc) and *seq; 0 after timeout_s without one; -1 when

@@ -254,7 +254,14 @@ static enum MHD_Result lo_access(void *cls, struct MHD_Connection *c, const char
         if (s) {
             s->srv = srv;
             snprintf(s->id, sizeof s->id, "%s", rs.stream_job);
-            s->sub = lo_events_subscribe(srv->events, s->id, 1);
+            /* a reconnecting EventSource sends the last id it saw: resume after it */
+            const char *last = MHD_lookup_connection_value(c, MHD_HEADER_KIND, "Last-Event-ID");
+            char *end = NULL;
+            long after = last ? strtol(last, &end, 10) : -1;
+            if (last && end && !*end && after >= 0)
+                s->sub = lo_events_subscribe_after(srv->events, s->id, after);
+            else
+                s->sub = lo_events_subscribe(srv->events, s->id, 1);
             r = MHD_create_response_from_callback(MHD_SIZE_UNKNOWN, 4096, lo_sse_read, s,
                                                   lo_sse_free);
             if (!r) lo_sse_free(s);

@@ -10,6 +10,7 @@ tokens, a free loopback port, a data directory under $LANDOPT_TEST_TMP):
   with the final status; a finished job's stream is its status, then the end;
 - two solves at once and a third waits (queuePosition 1), starting only after one finished;
 - a worker killed with SIGKILL: the job fails with a message naming the signal;
+- a reconnect with Last-Event-ID resumes right after that event;
 - cancel: DELETE of a running job -> dismissed within seconds, its stream ends dismissed;
   DELETE of a queued job -> dismissed at once;
 - listing: status filter, limit/offset, next links that page through all jobs;
@@ -200,7 +201,16 @@ def main():
     t0 = time.time()
     while d.status(long1)["status"] != "running" and time.time() - t0 < 30:
         time.sleep(0.05)
-    time.sleep(0.5)
+    # a reconnect with Last-Event-ID resumes right after it
+    seen_ids = []
+    d.events(long1, max_s=1.0, ids=seen_ids)
+    got = [i for i in seen_ids if i is not None]
+    if check(len(got) >= 2, "event ids on the stream (%d)" % len(got)):
+        more = []
+        d.events(long1, max_s=0.5, last_id=got[-1], ids=more)
+        more = [i for i in more if i is not None]
+        check(more and more[0] == got[-1] + 1, "Last-Event-ID %d resumes at %s" %
+              (got[-1], more[:1]))
     st, _, doc = d.json("DELETE", "/jobs/" + queued)
     check(st == 200 and doc["status"] == "dismissed", "DELETE of a queued job: dismissed")
     t0 = time.time()

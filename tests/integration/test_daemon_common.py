@@ -158,13 +158,16 @@ class Daemon:
             time.sleep(0.05)
         raise RuntimeError("job %s did not finish: %s" % (job, self.status(job, headers)))
 
-    def events(self, job, headers=None, timeout=120, max_s=None):
+    def events(self, job, headers=None, timeout=120, max_s=None, last_id=None, ids=None):
         """Reads the job's SSE stream to its end (or for max_s seconds); returns
         (status, [(event, data)]), heartbeats as ('heartbeat', None)."""
         c = http.client.HTTPConnection("127.0.0.1", self.port, timeout=max_s or timeout)
-        c.request("GET", "/jobs/%s/events" % job, headers=dict(headers or {}))
+        h = dict(headers or {})
+        if last_id is not None:
+            h["Last-Event-ID"] = str(last_id)
+        c.request("GET", "/jobs/%s/events" % job, headers=h)
         r = c.getresponse()
-        out, name, data = [], None, []
+        out, name, data, eid = [], None, [], None
         if r.status != 200:
             return r.status, out
         t0 = time.time()
@@ -178,6 +181,8 @@ class Daemon:
             line = line.decode().rstrip("\n")
             if line.startswith(":"):
                 out.append(("heartbeat", None))
+            elif line.startswith("id:"):
+                eid = int(line[3:].strip())
             elif line.startswith("event:"):
                 name = line[6:].strip()
             elif line.startswith("data:"):
@@ -185,7 +190,9 @@ class Daemon:
             elif line == "":
                 if name:
                     out.append((name, json.loads("\n".join(data))))
-                name, data = None, []
+                    if ids is not None:
+                        ids.append(eid)
+                name, data, eid = None, [], None
         c.close()
         return 200, out
 

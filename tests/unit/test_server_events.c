@@ -1,9 +1,10 @@
 /*
  * test_server_events.c: the SSE fan-out hub: events arrive in order with increasing sequence
  * numbers; a subscriber that joins late reads the kept events (or none with from_now); a
- * timeout returns 0; the final event closes the channel and ends every subscriber after it has
- * drained; a slow subscriber skips what the ring dropped; channels of finished or idle jobs do
- * not pile up (thousands of jobs, every new one still gets its events); shutdown ends waiters.
+ * timeout returns 0; a reconnect resumes after its Last-Event-ID; the final event closes the
+ * channel and ends every subscriber after it has drained; a slow subscriber skips what the ring
+ * dropped; channels of finished or idle jobs do not pile up (thousands of jobs, every new one still
+ * gets its events); shutdown ends waiters.
  */
 #include <pthread.h>
 #include <stdio.h>
@@ -53,6 +54,31 @@ static void test_order_timeout_close(void)
     lo_events_unsubscribe(now);
     lo_events_unsubscribe(late);
     EXPECT_INT_EQ(lo_events_subscribers(h), 0);
+    lo_events_destroy(h);
+}
+
+static void test_resume_after(void)
+{
+    lo_events *h = lo_events_create();
+    for (int i = 0; i < 5; i++)
+        lo_events_publish(h, "r", "progress", "{}", 0);
+    char *name, *data;
+    long seq;
+    lo_events_sub *s = lo_events_subscribe_after(h, "r", 3);
+    ASSERT_INT_EQ(lo_events_next(s, 0.01, &name, &data, &seq), 1);
+    EXPECT_INT_EQ(seq, 4);
+    free(name);
+    free(data);
+    lo_events_unsubscribe(s);
+    /* an id from before a restart (beyond the channel): from now on */
+    s = lo_events_subscribe_after(h, "r", 900);
+    EXPECT_INT_EQ(lo_events_next(s, 0.01, &name, &data, &seq), 0);
+    lo_events_publish(h, "r", "progress", "{}", 0);
+    ASSERT_INT_EQ(lo_events_next(s, 0.01, &name, &data, &seq), 1);
+    EXPECT_INT_EQ(seq, 6);
+    free(name);
+    free(data);
+    lo_events_unsubscribe(s);
     lo_events_destroy(h);
 }
 
@@ -133,6 +159,7 @@ static void test_shutdown_wakes(void)
 int main(void)
 {
     TEST_RUN(test_order_timeout_close);
+    TEST_RUN(test_resume_after);
     TEST_RUN(test_ring_drops_oldest);
     TEST_RUN(test_channels_do_not_pile_up);
     TEST_RUN(test_shutdown_wakes);
