@@ -159,6 +159,22 @@ def main():
     check("POST" in paths.get("/processes/{processID}/execution", []) and
           "DELETE" in paths.get("/jobs/{jobID}", []), "openapi documents POST and DELETE")
 
+    # --- the dashboard at / (clients/web/dist when it is built)
+    st, h, page = d.request("GET", "/")
+    check(st == 200 and h.get("content-type", "").startswith("text/html"), "GET / is HTML")
+    dist = os.path.join(SOURCE, "clients", "web", "dist")
+    if os.path.exists(os.path.join(dist, "index.html")):
+        check(page == open(os.path.join(dist, "index.html"), "rb").read(),
+              "GET / serves clients/web/dist/index.html")
+        for f in sorted(os.listdir(dist))[:6]:
+            if os.path.isfile(os.path.join(dist, f)):
+                st, h, body = d.request("GET", "/" + f)
+                check(st == 200 and body == open(os.path.join(dist, f), "rb").read(),
+                      "GET /%s serves the built file" % f)
+    for bad in ["/../CMakeLists.txt", "/%2e%2e/CMakeLists.txt", "/x/../../CMakeLists.txt"]:
+        st, _, _ = d.request("GET", bad)
+        check(st in (400, 404), "GET %s stays inside the dashboard (%d)" % (bad, st))
+
     # --- a finished job's stream: its status, then the end
     st, ev = d.events(jid)
     check(st == 200 and len(ev) == 1 and ev[0][0] == "status" and
