@@ -2,7 +2,7 @@
  * fuzz_http.c: libFuzzer target over landoptd's request handling without sockets. The input is
  * read as a raw request: "METHOD PATH[?QUERY]\n", header lines "Name: value\n" up to an empty
  * line, then the body. It goes through lo_routes_handle (routing, tokens, ownership, the body
- * limits, JSON parsing, the job validation of the test engine, the store, the status and
+ * limits, JSON parsing, the job validation of api/ (lo_job_parse), the store, the status and
  * problem documents) against one in-memory store that lives across inputs, so sequences of
  * submissions, dismissals and lookups are explored too. Any crash, leak or sanitizer report is
  * a bug. Build: tests/fuzz/fuzz.cmake; smoke run: tests/integration/test_daemon_fuzz.sh.
@@ -14,7 +14,6 @@
 
 #include "log.h"
 #include "routes.h"
-#include "../unit/test_server_engine.h"
 
 static lo_server srv;
 
@@ -30,7 +29,7 @@ static void setup(void)
     srv.cfg.max_array_len = 64;
     snprintf(srv.cfg.cors_origins, sizeof srv.cfg.cors_origins, "http://a, http://b");
     lo_server_limits(&srv);
-    srv.engine = &te_engine;
+    srv.engine = lo_engine_landopt(); /* the real parser and process descriptions */
     char path[] = "/tmp/landopt-fuzz-tokens-XXXXXX";
     int fd = mkstemp(path);
     FILE *f = fd >= 0 ? fdopen(fd, "w") : NULL;

@@ -32,8 +32,9 @@ cmake --build "$fb" -j2 --target fuzz_http fuzz_job >"$tmp/build.log" 2>&1 ||
 # seeds: requests of every route, and job documents of every process
 c=$tmp/corpus_http; rm -rf "$c"; mkdir -p "$c"
 A='Authorization: Bearer aaaaaaaaaaaaaaaa'
-printf 'POST /processes/selftest/execution\n%s\nIdempotency-Key: k1\n\n{"inputs": {"steps": 3}}' "$A" >"$c/post"
-printf 'POST /processes/track/execution\n%s\n\n{"inputs": {"warm_start": {"job": "x"}, "steps": [[1]]}}' "$A" >"$c/ref"
+printf 'POST /processes/selftest/execution\n%s\nIdempotency-Key: k1\n\n{"inputs": {"solver": {"max_iter": 20}}}' "$A" >"$c/post"
+printf 'POST /processes/minimize_acl/execution\n%s\n\n{"inputs": {"warm_start": {"job": "x"}, "grid": {"nodes": [[1]]}}}' "$A" >"$c/ref"
+printf 'POST /processes/track/execution\n%s\n\n{"inputs": {"grid": {"t0": -0.1, "t1": 0.06, "nodes": 8}, "weights": {"effort": 10}}}' "$A" >"$c/track"
 printf 'GET /jobs?status=accepted&limit=2&offset=1\nAuthorization: Bearer rrrrrrrrrrrrrrrr\n\n' >"$c/list"
 printf 'DELETE /jobs/00000000-0000-4000-8000-000000000000\n%s\n\n' "$A" >"$c/del"
 printf 'GET /jobs/x/results?format=csv\n%s\n\n' "$A" >"$c/res"
