@@ -91,10 +91,14 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
             char *v = colon + 1;
             while (*v == ' ')
                 v++;
-            if (!strcasecmp(p, "Authorization")) rq.authorization = v;
-            else if (!strcasecmp(p, "Idempotency-Key")) rq.idempotency_key = v;
-            else if (!strcasecmp(p, "Origin")) rq.origin = v;
-            else if (!strcasecmp(p, "Accept")) rq.accept = v;
+            if (!strcasecmp(p, "Authorization"))
+                rq.authorization = v;
+            else if (!strcasecmp(p, "Idempotency-Key"))
+                rq.idempotency_key = v;
+            else if (!strcasecmp(p, "Origin"))
+                rq.origin = v;
+            else if (!strcasecmp(p, "Accept"))
+                rq.accept = v;
         }
         p = e ? e + 1 : end;
     }
