@@ -19,10 +19,15 @@ void lo_snow_force_eval(const lo_snow_params *p, double y, double vx, double vy,
     double dd = y > 0 ? -0.5 * y0 * y0 / (r * (r + y)) : 0.5 * (y / r - 1.0); /* (y - r)/(2r) */
     /* rate factor g = 1 + c vs tanh(-vy/vs): Hunt-Crossley 1 - c vy for slow motion, saturating
      * at 1 +- c vs (stiffer moving in, softer leaving, never pulling) */
-    double vs = p->damping_speed;
-    double th = tanh(-vy / vs);
-    double damp = 1.0 + p->damping * vs * th;
-    double ddamp = -p->damping * (1.0 - th * th); /* dg/dvy */
+    double vs = p->damping_speed, damp, ddamp; /* g and dg/dvy */
+    if (vs > 0) {
+        double th = tanh(-vy / vs);
+        damp = 1.0 + p->damping * vs * th;
+        ddamp = -p->damping * (1.0 - th * th);
+    } else { /* vs <= 0 (refused by the parameter check; internal callers): unsaturated */
+        damp = 1.0 - p->damping * vy;
+        ddamp = -p->damping;
+    }
     double fy = p->stiffness * d * damp - p->k_lin * y;
     double dfy_dy = p->stiffness * dd * damp - p->k_lin;
     double dfy_dvy = p->stiffness * d * ddamp;

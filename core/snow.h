@@ -13,7 +13,8 @@
  * at 1 +- c vs for fast motion: the snow (and the lumped equipment compliance the contact stands
  * for) resists a 5 m/s impact at most (1 + c vs) times its static stiffness, not (1 + 5c) times,
  * and a point leaving the snow fast is never pulled back (g >= 1 - c vs > 0; the parameter
- * check requires c vs < 1). Energy dissipated per cycle is k d (g - 1) vy, always >= 0.
+ * check requires c vs < 1; vs <= 0, refused there, gives the unsaturated 1 - c vy).
+ * The damping part k d (g - 1) only dissipates: its power k d (g - 1) vy is never positive.
  *
  * What the contact stands for: not the snow alone (a race piste's hardness, Moessner et al., gives
  * 1.5e6-1.5e7 N/m per segment, under 1 mm at 7 BW) but everything in series between the rigid

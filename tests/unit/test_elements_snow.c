@@ -101,6 +101,14 @@ static void test_physics(void)
         EXPECT_TRUE(f1.fy > 0);
         EXPECT_TRUE((f1.fy - r2.fy) * vy <= 0);
     }
+    /* vs <= 0 (only for internal callers) is the unsaturated Hunt-Crossley law, finite at rest */
+    lo_snow_params z = *p;
+    z.damping_speed = 0;
+    lo_snow_force z0, z5;
+    lo_snow_force_eval(&z, -1e-3, 0, 0, &z0);
+    lo_snow_force_eval(&z, -1e-3, 0, -5, &z5);
+    EXPECT_NEAR(z0.fy, rest.fy, 1e-12 * rest.fy);
+    EXPECT_NEAR(z5.fy / z0.fy, 1 + 5 * c, 1e-12);
     /* the parameter check refuses c vs >= 1 (the factor could turn negative and pull) */
     lo_model_params bad = P;
     bad.snow.damping = 2.0;
