@@ -569,8 +569,13 @@ static void draw(const char *dir, const char *a, const char *b, const char *swee
     if (!quiet) fprintf(stderr, "figures: %s/fig*.png\n", dir);
 }
 
-/* The sweep: one job over the weights, warm-started from the baseline, holding its posture. */
-static int run_sweep(const study_opts *o, const json_t *base, progress_ctx *pc, int *all_ok)
+/* The sweep: one job over the weights, starting with w = 0 (the baseline; prepended when the
+ * list lacks it) from the same start as the study's baseline, so it retraces the baseline's
+ * solve; every later weight starts from its neighbour's solution (with IPOPT's multipliers when
+ * the solver options ask for warm starts) and holds the w = 0 solution's initial posture (the
+ * runner's rule for multi-stage jobs). Starting a weight > 0 afresh from a stored result, without
+ * multipliers, was much less reliable (data/STUDY.md). warm: the study's warm start or NULL. */
+static int run_sweep(const study_opts *o, const json_t *warm, progress_ctx *pc, int *all_ok)
 {
     lo_error err;
     lo_error_clear(&err);
@@ -580,18 +585,15 @@ static int run_sweep(const study_opts *o, const json_t *base, progress_ctx *pc, 
         return LO_EXIT_INVALID;
     }
     json_t *w = json_array();
+    double ws[MAX_SWEEP + 1];
+    int nw = 0;
+    if (o->sweep[0] != 0) ws[nw++] = 0;
     for (int i = 0; i < o->nsweep; i++)
-        json_array_append_new(w, json_real(o->sweep[i]));
+        ws[nw++] = o->sweep[i];
+    for (int i = 0; i < nw; i++)
+        json_array_append_new(w, json_real(ws[i]));
     json_object_set_new(in, "sweep", json_pack("{s:o}", "weights", w));
-    json_object_set_new(in, "warm_start", json_pack("{s:O}", "result", base));
-    /* the baseline's first-node posture (25 coordinates) for every weight */
-    json_t *q = json_array();
-    for (int i = 0; i < LO_NQ; i++) {
-        char nm[64];
-        snprintf(nm, sizeof nm, "q/%s", lo_coord_name(i));
-        json_array_append_new(q, json_real(at(series(base, nm), 0)));
-    }
-    json_object_set_new(in, "constraints", json_pack("{s:{s:o}}", "initial_posture", "q", q));
+    if (warm) json_object_set_new(in, "warm_start", json_pack("{s:O}", "result", warm));
     json_t *doc = json_pack("{s:s,s:o}", "process", "sweep", "inputs", in);
     if (o->job_out) {
         char path[PATH_MAX_LEN];
@@ -614,7 +616,8 @@ static int run_sweep(const study_opts *o, const json_t *base, progress_ctx *pc, 
         return LO_EXIT_INTERNAL;
     }
     fprintf(f, "w,peak_acl_r_bw,peak_acl_l_bw,peak_grf_bw,status,iterations\n");
-    printf("\nweight study (each w warm-started from its neighbour, baseline posture held)\n");
+    printf("\nweight study (w = 0 is the baseline; each w starts from its neighbour and holds "
+           "the w = 0 initial posture)\n");
     printf("  %8s %14s %14s %12s %14s %6s\n", "w", "peak ACL R", "peak ACL L", "peak GRF", "status",
            "iter");
     const json_t *stages = json_object_get(res, "stages");
@@ -630,9 +633,9 @@ static int run_sweep(const study_opts *o, const json_t *base, progress_ctx *pc, 
         printf("  %8g %11.3f BW %11.3f BW %9.2f BW %14s %6ld\n", wv, pr, pl, pg, status_of(st), it);
         if (!converged(st)) *all_ok = 0;
     }
-    if ((int)json_array_size(stages) < o->nsweep) {
-        printf("  (stopped after %zu of %d weights: a stage did not converge)\n",
-               json_array_size(stages), o->nsweep);
+    if ((int)json_array_size(stages) < nw) {
+        printf("  (stopped after %zu of %d weights: a stage failed)\n", json_array_size(stages),
+               nw);
         *all_ok = 0;
     }
     printf("  paper: for w > 1 the ACL forces did not decrease further\n");
@@ -728,21 +731,26 @@ int lo_cmd_study(int argc, char **argv)
         json_object_set_new(in, "warm_start", json_pack("{s:O}", "result", st ? st : w));
         json_decref(w);
     }
-    json_t *doc = json_pack("{s:s,s:o}", "process", "study", "inputs", in);
+    json_t *doc = json_pack("{s:s,s:O}", "process", "study", "inputs", in);
     if (mkdir(o.outdir, 0777) && errno != EEXIST) {
         fprintf(stderr, "landopt study: cannot create %s: %s\n", o.outdir, strerror(errno));
         json_decref(doc);
+        json_decref(in);
         return LO_EXIT_INTERNAL;
     }
     if (o.job_out && write_json(doc, o.job_out)) {
         json_decref(doc);
+        json_decref(in);
         return LO_EXIT_INTERNAL;
     }
     progress_ctx pc = {o.quiet, ""};
     json_t *res = NULL;
     int rc = run_job(doc, &pc, &res);
     json_decref(doc);
-    if (rc) return rc;
+    if (rc) {
+        json_decref(in);
+        return rc;
+    }
 
     const json_t *stages = json_object_get(res, "stages");
     const json_t *base = json_array_get(stages, 0), *mini = json_array_get(stages, 1);
@@ -761,7 +769,9 @@ int lo_cmd_study(int argc, char **argv)
     if (!o.quiet) fprintf(stderr, "results: %s/{study.json,baseline.*,minimize_acl.*}\n", o.outdir);
 
     int src = 0;
-    if (base && converged(base) && o.nsweep > 0) src = run_sweep(&o, base, &pc, &all_ok);
+    if (base && converged(base) && o.nsweep > 0)
+        src = run_sweep(&o, json_object_get(json_object_get(in, "warm_start"), "result"), &pc,
+                        &all_ok);
     if (o.plots && base && mini) {
         char sw[PATH_MAX_LEN];
         snprintf(sw, sizeof sw, "%s/sweep.csv", o.outdir);
@@ -769,6 +779,7 @@ int lo_cmd_study(int argc, char **argv)
              o.nsweep > 0 && file_exists(sw) ? sw : NULL, o.quiet);
     }
     json_decref(res);
+    json_decref(in);
     if (io) return LO_EXIT_INTERNAL;
     if (src) return src;
     return all_ok ? LO_EXIT_OK : LO_EXIT_FAILED;
