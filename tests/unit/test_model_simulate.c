@@ -347,9 +347,10 @@ static void drop_run(lo_model *m, const double *x0, double a, double h, int prin
  * ~30 BW about 7 ms after contact: the impact of the leg acting as a rigid column (the knee does
  * not start to flex for ~10 ms, the thigh's axis takes the hip's 5 m/s), not a contact spike.
  * The old stiff contact (1e6 N/m, unsaturated Hunt-Crossley) gave 81 BW at 0.5 ms, growing as
- * the step shrank (73, 78, 81, 86 BW at h = 1, 0.5, 0.25, 0.1 ms): both bounds and the
- * convergence check below fail for it. The paper's 6.92 BW at 33 ms is an optimised, tracked
- * landing, which an open-loop drop with frozen joints at touchdown does not reproduce. */
+ * the step shrank (73, 78, 81, 86 BW at h = 1, 0.5, 0.25, 0.1 ms): the upper bound, the
+ * timing bound and the convergence check below all fail for it. The paper's 6.92 BW at 33 ms is an
+ * optimised, tracked landing, which an open-loop drop with frozen joints at touchdown does not
+ * reproduce. */
 static void test_drop(void)
 {
     lo_model_params p;
@@ -372,7 +373,8 @@ static void test_drop(void)
             Fp[0] / BW, Fp[1] / BW, Fp[2] / BW);
     for (int i = 0; i < 3; i++) {
         EXPECT_TRUE(tc[i] >= 0 && tc[i] < 0.01);
-        /* several body weights, no contact spike of 50-80 BW (the old contact's 81 BW) */
+        /* the snow carries the landing (>= 2 BW) without a 50-80 BW contact spike (the old
+         * contact's 81 BW); ~30 BW is what the rigid leg column gives, not "several" BW */
         EXPECT_RANGE(Fp[i] / BW, 2.0, 40.0);
         EXPECT_RANGE(tp[i] - tc[i], 0.002, 0.05); /* within the first 50 ms, not in the first 2 */
     }
