@@ -120,7 +120,7 @@ static void skier_case(double height, double v0, double grav, int expect_contact
     lo_solver_options so;
     lo_solver_options_default(&so);
     so.max_iter = 1000;
-    so.max_wall_s = 60;
+    so.max_wall_s = 600; /* a bound against hangs only: under ASan on a loaded machine 60 s was too little */
     if (getenv("LO_TEST_PRINT")) so.print_level = atoi(getenv("LO_TEST_PRINT"));
 
     lo_ocp_guess g = {gx, gu, NULL, NULL, NULL};
