@@ -58,7 +58,7 @@ static const double paper_moments[2][3] = {{0.90, 1.62, -0.85}, {0.61, 0.62, 0.5
 
 typedef struct study_opts {
     const char *tracking, *sigma, *model, *outdir, *job_out, *warm, *solver_json;
-    int nodes, max_iter, plots, quiet, nsweep;
+    int nodes, max_iter, plots, quiet, nsweep, cold;
     double t0, t1, refine, tol, acl_weight, max_wall_s;
     double sweep[MAX_SWEEP];
 } study_opts;
@@ -89,7 +89,9 @@ static void usage(FILE *out)
             "  --solver JSON     more IPOPT options as a JSON object, e.g.\n"
             "                    '{\"constr_viol_tol\": 0.1, \"mu_strategy\": \"monotone\"}'\n"
             "  --warm-start FILE start the baseline from this result (e.g. an earlier\n"
-            "                    baseline.json) instead of the data\n"
+            "                    baseline.json; adds IPOPT warm_start 1, mu_init 1e-4); for the\n"
+            "                    reference landing the default is data/study_warm_start.json\n"
+            "  --cold            start the baseline from the tracking data instead\n"
             "  --sweep W1,W2,..  also run the weight study over these w (e.g. 0,0.1,0.3,1,3,10)\n"
             "  -o DIR            write study.json, baseline.{json,csv,sto},\n"
             "                    minimize_acl.{json,csv,sto}, figures (fig*.png), and with\n"
@@ -332,6 +334,10 @@ static json_t *build_inputs(const study_opts *o, lo_error *err)
     /* the study's tolerances (STUDY_TOL, STUDY_CONSTR_VIOL above); --tol and --solver override */
     json_t *solver = json_pack("{s:f,s:f}", "tol", isfinite(o->tol) ? o->tol : STUDY_TOL,
                                "constr_viol_tol", STUDY_CONSTR_VIOL);
+    if (o->warm) { /* close to the solution: IPOPT warm-start pushes and a small barrier */
+        json_object_set_new(solver, "warm_start", json_integer(1));
+        json_object_set_new(solver, "mu_init", json_real(1e-4));
+    }
     if (o->max_iter) json_object_set_new(solver, "max_iter", json_integer(o->max_iter));
     if (isfinite(o->max_wall_s))
         json_object_set_new(solver, "max_wall_s", json_real(o->max_wall_s));
@@ -659,6 +665,8 @@ int lo_cmd_study(int argc, char **argv)
             return LO_EXIT_OK;
         } else if (!strcmp(a, "--no-plots"))
             o.plots = 0, used = 0;
+        else if (!strcmp(a, "--cold"))
+            o.cold = 1, used = 0;
         else if (!strcmp(a, "-q") || !strcmp(a, "--quiet"))
             o.quiet = 1, used = 0;
         else if (!v)
@@ -709,6 +717,19 @@ int lo_cmd_study(int argc, char **argv)
         i += used;
     }
 
+    /* the reference landing's baseline starts from data/study_warm_start.json unless told */
+    static char warm_default[PATH_MAX_LEN];
+    if (!o.warm && !o.cold && !o.tracking) {
+        snprintf(warm_default, sizeof warm_default, "%s/study_warm_start.json",
+                 lo_tracking_data_dir());
+        if (file_exists(warm_default)) o.warm = warm_default;
+    }
+    if (o.warm && o.cold) {
+        fprintf(stderr, "landopt study: --cold and --warm-start exclude each other\n");
+        return LO_EXIT_USAGE;
+    }
+    if (!o.quiet)
+        fprintf(stderr, "baseline starts from %s\n", o.warm ? o.warm : "the tracking data");
     lo_error err;
     lo_error_clear(&err);
     json_t *in = build_inputs(&o, &err);
