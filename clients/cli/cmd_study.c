@@ -48,6 +48,9 @@
  * (1.3e-4 body weight) and a scaled NLP error of 1e-3 are met in a few hundred iterations. */
 #define STUDY_TOL         1e-3
 #define STUDY_CONSTR_VIOL 0.1
+/* MUMPS ordering METIS: 2.74 vs 5.3 ms per iteration and node for the automatic choice
+ * (bench/bench_study.sh --levers, data/STUDY.md) */
+#define STUDY_PIVOT_ORDER 5
 
 /* Heinrich et al. 2020, section 3 (for the side-by-side table only). */
 static const double paper_acl_base[2] = {1.13, 0.32}, paper_acl_min[2] = {0.13, 0.12}; /* BW */
@@ -82,7 +85,8 @@ static void usage(FILE *out)
             "  --nodes N         collocation nodes (default: the job default, 60)\n"
             "  --t0 T, --t1 T    first and last node time [s] (default -0.1, 0.27)\n"
             "  --refine F        node density factor around touchdown (default 1: uniform)\n"
-            "  --tol X           IPOPT tolerance (default 1e-3; constr_viol_tol 0.1 N / N m)\n"
+            "  --tol X           IPOPT tolerance (default 1e-3; constr_viol_tol 0.1 N / N m,\n"
+            "                    MUMPS ordering METIS: mumps_pivot_order 5)\n"
             "  --max-iter N      IPOPT iterations per solve (default 3000)\n"
             "  --max-wall S      wall-time limit per solve [s] (default 900)\n"
             "  --acl-weight W    w of the ACL term in the minimising landing (default 1)\n"
@@ -332,8 +336,9 @@ static json_t *build_inputs(const study_opts *o, lo_error *err)
     if (isfinite(o->refine)) json_object_set_new(grid, "touchdown_refine", json_real(o->refine));
     json_object_set_new(in, "grid", grid);
     /* the study's tolerances (STUDY_TOL, STUDY_CONSTR_VIOL above); --tol and --solver override */
-    json_t *solver = json_pack("{s:f,s:f}", "tol", isfinite(o->tol) ? o->tol : STUDY_TOL,
-                               "constr_viol_tol", STUDY_CONSTR_VIOL);
+    json_t *solver =
+        json_pack("{s:f,s:f,s:i}", "tol", isfinite(o->tol) ? o->tol : STUDY_TOL, "constr_viol_tol",
+                  STUDY_CONSTR_VIOL, "mumps_pivot_order", STUDY_PIVOT_ORDER);
     if (o->warm) { /* close to the solution: IPOPT warm-start pushes and a small barrier */
         json_object_set_new(solver, "warm_start", json_integer(1));
         json_object_set_new(solver, "mu_init", json_real(1e-4));

@@ -8,7 +8,7 @@
 # numbers: both solves converge, the ACL-minimising landing's peak ACL force on the leading
 # (right) leg is lower than the baseline's by more than 5 %, J_acl falls, the kinematics change
 # by less than 1 deg RMSD, the initial posture is held, the files of -o are complete and agree
-# with the printed table, and bad options are refused. About 4 min on a loaded 2-core machine.
+# with the printed table, and bad options are refused. 44 s on 2 cores at load 3 (2.4 min at 7).
 set -euo pipefail
 build="${LANDOPT_BUILD_DIR:-$(cd "$(dirname "$0")/../.." && pwd)/build}"
 tmp="${LANDOPT_TEST_TMP:-$(mktemp -d)}/coarse"
