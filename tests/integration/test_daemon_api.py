@@ -81,8 +81,8 @@ def openapi_paths(text):
 
 def main():
     if not os.access(LANDOPTD, os.X_OK):
-        print("SKIP: landoptd is not built")
-        sys.exit(0)
+        print("FAIL: landoptd is not built (build it first)")
+        sys.exit(1)
     d = Daemon("api", "--workers", "2", "--max-body-bytes", "65536", "--max-json-depth", "16",
                "--max-array-len", "1000", "--sse-heartbeat-s", "0.5", "--kill-grace-s", "3",
                "--shutdown-grace-s", "1").start()
@@ -115,7 +115,7 @@ def main():
         diff = same(json.load(open(out)), res) if r.returncode == 0 else "landopt solve failed"
         check(diff is None, "daemon result == landopt solve result (%s)" % diff)
     else:
-        print("skip  landopt solve comparison: landopt is not built")
+        check(False, "landopt is built (needed for the landopt solve comparison)")
 
     # --- every path of the OpenAPI document answers
     st, h, api = d.request("GET", "/api")

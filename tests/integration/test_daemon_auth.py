@@ -23,8 +23,8 @@ ROOT = {"Authorization": "Bearer root-0123456789abcdef0"}
 
 def main():
     if not os.access(LANDOPTD, os.X_OK):
-        print("SKIP: landoptd is not built")
-        sys.exit(0)
+        print("FAIL: landoptd is not built (build it first)")
+        sys.exit(1)
     os.makedirs(TMP, exist_ok=True)
     tokens = os.path.join(TMP, "tokens")
     with open(tokens, "w") as f:

@@ -219,8 +219,8 @@ def slow_track(max_iter):
 
 def main():
     if not os.access(LANDOPTD, os.X_OK):
-        print("SKIP: %s is not built" % LANDOPTD)
-        sys.exit(0)
+        print("FAIL: %s is not built (build it first)" % LANDOPTD)
+        sys.exit(1)
     work = os.path.join(TMP, "zero")
     subprocess.run(["rm", "-rf", work])
     os.makedirs(work)

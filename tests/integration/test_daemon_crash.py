@@ -35,8 +35,8 @@ def children_of(pid):
 
 def main():
     if not os.access(LANDOPTD, os.X_OK):
-        print("SKIP: landoptd is not built")
-        sys.exit(0)
+        print("FAIL: landoptd is not built (build it first)")
+        sys.exit(1)
     d = Daemon("crash", "--workers", "2")
     os.system("rm -rf '%s'" % d.data)
     d.start()

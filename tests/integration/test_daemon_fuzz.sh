@@ -15,11 +15,11 @@ runs=${FUZZ_RUNS:-20000}
 secs=${FUZZ_SECONDS:-60}
 mkdir -p "$tmp"
 if ! command -v clang >/dev/null; then
-  echo "SKIP: clang is not installed (apt-get install clang libclang-rt-14-dev)"; exit 0
+  echo "FAIL: clang is not installed (apt-get install clang libclang-rt-14-dev, or run scripts/setup)"; exit 1
 fi
 if ! echo 'int LLVMFuzzerTestOneInput(const char *d, unsigned long n){return 0;}' |
      clang -x c -fsanitize=fuzzer - -o "$tmp/probe" 2>/dev/null; then
-  echo "SKIP: clang has no libFuzzer runtime (apt-get install libclang-rt-14-dev)"; exit 0
+  echo "FAIL: clang has no libFuzzer runtime (apt-get install libclang-rt-14-dev, or run scripts/setup)"; exit 1
 fi
 fb=$build/fuzz
 cmake -S "$src" -B "$fb" -DCMAKE_C_COMPILER=clang -DLANDOPT_FUZZ=ON -DLANDOPT_TESTS=OFF \
