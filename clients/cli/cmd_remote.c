@@ -79,6 +79,40 @@ static const char lo_remote_common_help[] =
     "  --token TOKEN  bearer token (default $LANDOPT_TOKEN)\n"
     "  --json         print one JSON document on stdout (for scripts)\n";
 
+/* Parses `landopt CMD JOB [common options]` (status, cancel, summary): *job receives the one
+ * positional argument, help is printed for --help. Returns 0 to go on, or an exit status >= 0
+ * through *exit_code with return value 1 when the command is done (help shown, usage error). */
+static int lo_remote_job_args(int argc, char **argv, const char *cmd, const char *help,
+                              lo_remote_opts *o, const char **job, int *exit_code)
+{
+    *job = NULL;
+    for (int i = 1; i < argc; i++) {
+        int k = lo_remote_common_opt(argc, argv, &i, o);
+        if (k < 0) {
+            *exit_code = LO_EXIT_USAGE;
+            return 1;
+        }
+        if (k) continue;
+        if (!strcmp(argv[i], "--help") || !strcmp(argv[i], "-h")) {
+            printf("usage: landopt %s JOB [options]\n%s\n%s", cmd, help, lo_remote_common_help);
+            *exit_code = LO_EXIT_OK;
+            return 1;
+        }
+        if (argv[i][0] == '-' || *job) {
+            fprintf(stderr, "landopt %s: unexpected argument %s\n", cmd, argv[i]);
+            *exit_code = LO_EXIT_USAGE;
+            return 1;
+        }
+        *job = argv[i];
+    }
+    if (!*job) {
+        fprintf(stderr, "usage: landopt %s JOB [--json] [--url URL] [--token TOKEN]\n", cmd);
+        *exit_code = LO_EXIT_USAGE;
+        return 1;
+    }
+    return 0;
+}
+
 static int lo_remote_client(const lo_remote_opts *o, lo_http_client *c)
 {
     lo_error err;
@@ -452,26 +486,12 @@ int lo_cmd_status(int argc, char **argv)
 {
     lo_remote_opts o = {0};
     const char *job = NULL;
-    for (int i = 1; i < argc; i++) {
-        int k = lo_remote_common_opt(argc, argv, &i, &o);
-        if (k < 0) return LO_EXIT_USAGE;
-        if (k) continue;
-        if (!strcmp(argv[i], "--help") || !strcmp(argv[i], "-h")) {
-            printf("usage: landopt status JOB [options]\nPrints the job's status document (exit "
-                   "0 when the daemon answered).\n%s",
-                   lo_remote_common_help);
-            return LO_EXIT_OK;
-        }
-        if (argv[i][0] == '-' || job) {
-            fprintf(stderr, "landopt status: unexpected argument %s\n", argv[i]);
-            return LO_EXIT_USAGE;
-        }
-        job = argv[i];
-    }
-    if (!job) {
-        fprintf(stderr, "usage: landopt status JOB [--json] [--url URL] [--token TOKEN]\n");
-        return LO_EXIT_USAGE;
-    }
+    int exit_code;
+    if (lo_remote_job_args(argc, argv, "status",
+                           "Prints the job's status document (exit "
+                           "0 when the daemon answered).",
+                           &o, &job, &exit_code))
+        return exit_code;
     lo_http_client c;
     int code = lo_remote_client(&o, &c);
     if (code) return code;
@@ -781,26 +801,12 @@ int lo_cmd_cancel(int argc, char **argv)
 {
     lo_remote_opts o = {0};
     const char *job = NULL;
-    for (int i = 1; i < argc; i++) {
-        int k = lo_remote_common_opt(argc, argv, &i, &o);
-        if (k < 0) return LO_EXIT_USAGE;
-        if (k) continue;
-        if (!strcmp(argv[i], "--help") || !strcmp(argv[i], "-h")) {
-            printf("usage: landopt cancel JOB [options]\nDismisses the job: a queued job is "
-                   "dropped, a running one is stopped.\n%s",
-                   lo_remote_common_help);
-            return LO_EXIT_OK;
-        }
-        if (argv[i][0] == '-' || job) {
-            fprintf(stderr, "landopt cancel: unexpected argument %s\n", argv[i]);
-            return LO_EXIT_USAGE;
-        }
-        job = argv[i];
-    }
-    if (!job) {
-        fprintf(stderr, "usage: landopt cancel JOB [--json] [--url URL] [--token TOKEN]\n");
-        return LO_EXIT_USAGE;
-    }
+    int exit_code;
+    if (lo_remote_job_args(argc, argv, "cancel",
+                           "Dismisses the job: a queued job is "
+                           "dropped, a running one is stopped.",
+                           &o, &job, &exit_code))
+        return exit_code;
     lo_http_client c;
     int code = lo_remote_client(&o, &c);
     if (code) return code;
@@ -953,29 +959,16 @@ int lo_cmd_summary(int argc, char **argv)
 {
     lo_remote_opts o = {0};
     const char *job = NULL;
-    for (int i = 1; i < argc; i++) {
-        int k = lo_remote_common_opt(argc, argv, &i, &o);
-        if (k < 0) return LO_EXIT_USAGE;
-        if (k) continue;
-        if (!strcmp(argv[i], "--help") || !strcmp(argv[i], "-h")) {
-            printf("usage: landopt summary JOB [options]\n"
-                   "Prints the comparison table of a finished job: per solve (a study's baseline\n"
-                   "and ACL-minimised stages, a sweep's weights) the peak ACL force of both knees\n"
-                   "and when, the peak snow force, iterations, solve time and tracking RMSD; for\n"
-                   "two solves also the change from the first to the second.\n%s",
-                   lo_remote_common_help);
-            return LO_EXIT_OK;
-        }
-        if (argv[i][0] == '-' || job) {
-            fprintf(stderr, "landopt summary: unexpected argument %s\n", argv[i]);
-            return LO_EXIT_USAGE;
-        }
-        job = argv[i];
-    }
-    if (!job) {
-        fprintf(stderr, "usage: landopt summary JOB [--json] [--url URL] [--token TOKEN]\n");
-        return LO_EXIT_USAGE;
-    }
+    int exit_code;
+    if (lo_remote_job_args(
+            argc, argv, "summary",
+            ""
+            "Prints the comparison table of a finished job: per solve (a study's baseline\n"
+            "and ACL-minimised stages, a sweep's weights) the peak ACL force of both knees\n"
+            "and when, the peak snow force, iterations, solve time and tracking RMSD; for\n"
+            "two solves also the change from the first to the second.",
+            &o, &job, &exit_code))
+        return exit_code;
     lo_http_client c;
     int code = lo_remote_client(&o, &c);
     if (code) return code;
