@@ -24,9 +24,9 @@ typedef struct lo_cli_command {
     int (*run)(int argc, char **argv);
 } lo_cli_command;
 
-int lo_cmd_model(int argc, char **argv);  /* cmd_model.c: model describe | eval */
-int lo_cmd_study(int argc, char **argv);  /* cmd_study.c: the paper's study, solved locally */
-int lo_cmd_solve(int argc, char **argv);  /* cmd_solve.c: one job in this process */
+int lo_cmd_model(int argc, char **argv); /* cmd_model.c: model describe | eval */
+int lo_cmd_study(int argc, char **argv); /* cmd_study.c: the paper's study, solved locally */
+int lo_cmd_solve(int argc, char **argv); /* cmd_solve.c: one job in this process */
 /* cmd_remote.c: the daemon client (--url/$LANDOPT_URL, --token/$LANDOPT_TOKEN) */
 int lo_cmd_submit(int argc, char **argv);  /* POST /processes/{id}/execution */
 int lo_cmd_status(int argc, char **argv);  /* GET /jobs/{id} */
@@ -35,4 +35,15 @@ int lo_cmd_results(int argc, char **argv); /* GET /jobs/{id}/results[?format=] *
 int lo_cmd_cancel(int argc, char **argv);  /* DELETE /jobs/{id} */
 int lo_cmd_list(int argc, char **argv);    /* GET /jobs */
 int lo_cmd_summary(int argc, char **argv); /* the comparison table of a finished job */
+
+/* Solver settings of the paper's study, shared by `landopt study` and `landopt submit
+ * --reference`. The job defaults (tol 1e-4, constr_viol_tol 1e-4 in the residuals' units, N and
+ * N m) are not reached on the landing in 15 minutes: IPOPT stalls with the dynamics satisfied to
+ * 0.01-1 N, 1e-5 of the forces at the impact (data/STUDY.md). 0.1 N (1.3e-4 body weight) and a
+ * scaled NLP error of 1e-3 are met in a few hundred iterations. MUMPS ordering METIS (5): 2.74 vs
+ * 5.3 ms per iteration and node for the automatic choice (bench/bench_study.sh --levers). */
+#define LO_STUDY_TOL         1e-3
+#define LO_STUDY_CONSTR_VIOL 0.1
+#define LO_STUDY_PIVOT_ORDER 5
+
 #endif

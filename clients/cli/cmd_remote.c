@@ -25,6 +25,7 @@
  * stderr when stderr is a terminal, and plain progress lines otherwise.
  */
 #include "cli.h"
+#include "tracking.h"
 #include "http.h"
 
 #include <jansson.h>
@@ -299,7 +300,8 @@ static int lo_submit_usage(FILE *out)
         "Sends a job to the daemon and prints its job id (with --json, the status document).\n"
         "  JOB.json         a job document {\"process\": ..., \"inputs\": {...}} (api/FORMATS.md)\n"
         "  --reference      the bundled reference study: process study, tracking\n"
-        "                   {\"reference\": \"reference_landing\"}\n"
+        "                   {\"reference\": \"reference_landing\"}, the study's solver settings\n"
+        "                   (tol 1e-3, constr_viol_tol 0.1, METIS) unless the job file sets them\n"
         "  --process ID     track | minimize_acl | study | sweep | selftest (default: the\n"
         "                   file's \"process\", else study with --reference, else track)\n"
         "  --tracking FILE  use FILE (.csv, .mot or .json) as the tracking data\n"
@@ -396,6 +398,27 @@ int lo_cmd_submit(int argc, char **argv)
         json_t *t = json_object();
         json_object_set_new(t, "reference", json_string("reference_landing"));
         json_object_set_new(inputs, "tracking", t);
+        /* the reference landing's own noise levels as the sigma_i (as `landopt study` uses
+         * them), where the job file gives none and the data directory has them */
+        if (!json_object_get(inputs, "sigma")) {
+            char sp[1024];
+            snprintf(sp, sizeof sp, "%s/reference_landing_sigma.json", lo_tracking_data_dir());
+            json_t *sigma = json_load_file(sp, 0, NULL);
+            if (json_is_object(sigma)) json_object_set(inputs, "sigma", sigma);
+            json_decref(sigma);
+        }
+        /* the study's solver settings (cli.h) where the job file gives none */
+        json_t *solver = json_object_get(inputs, "solver");
+        if (!json_is_object(solver)) {
+            solver = json_object();
+            json_object_set_new(inputs, "solver", solver);
+        }
+        if (!json_object_get(solver, "tol"))
+            json_object_set_new(solver, "tol", json_real(LO_STUDY_TOL));
+        if (!json_object_get(solver, "constr_viol_tol"))
+            json_object_set_new(solver, "constr_viol_tol", json_real(LO_STUDY_CONSTR_VIOL));
+        if (!json_object_get(solver, "mumps_pivot_order"))
+            json_object_set_new(solver, "mumps_pivot_order", json_integer(LO_STUDY_PIVOT_ORDER));
     }
     if (tracking) {
         size_t len;

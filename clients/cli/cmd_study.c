@@ -42,15 +42,10 @@
 #define FILE_MAX     (16L << 20) /* bytes of a tracking, sigma or model file */
 #define MUSCLE_DELTA 0.05        /* activation change that counts as "changed" [-] */
 #define PATH_MAX_LEN 1024
-/* Solver tolerances of the study. The job defaults (tol 1e-4, constr_viol_tol 1e-4 in the
- * residuals' units, N and N m) are not reached on the landing in 15 minutes: IPOPT stalls with
- * the dynamics satisfied to 0.01-1 N, 1e-5 of the forces at the impact (data/STUDY.md). 0.1 N
- * (1.3e-4 body weight) and a scaled NLP error of 1e-3 are met in a few hundred iterations. */
-#define STUDY_TOL         1e-3
-#define STUDY_CONSTR_VIOL 0.1
-/* MUMPS ordering METIS: 2.74 vs 5.3 ms per iteration and node for the automatic choice
- * (bench/bench_study.sh --levers, data/STUDY.md) */
-#define STUDY_PIVOT_ORDER 5
+/* the study's solver settings: LO_STUDY_* in cli.h */
+#define STUDY_TOL         LO_STUDY_TOL
+#define STUDY_CONSTR_VIOL LO_STUDY_CONSTR_VIOL
+#define STUDY_PIVOT_ORDER LO_STUDY_PIVOT_ORDER
 
 /* Heinrich et al. 2020, section 3 (for the side-by-side table only). */
 static const double paper_acl_base[2] = {1.13, 0.32}, paper_acl_min[2] = {0.13, 0.12}; /* BW */
