@@ -252,6 +252,22 @@ static const char *doc_ptr(char *buf, size_t size, const char *base, const char 
     return buf;
 }
 
+/* The optional "angle_unit" member of a tracking object: *deg = 1 for "deg" (the default),
+ * 0 for "rad"; anything else is an error at pointer + "/angle_unit". */
+static int parse_angle_unit(const json_t *obj, const char *pointer, int *deg, lo_error *err)
+{
+    char p[LO_ERROR_POINTER_MAX];
+    *deg = 1;
+    const json_t *au = json_object_get(obj, "angle_unit");
+    if (!au) return 0;
+    const char *s = json_string_value(au);
+    if (!s || (strcmp(s, "deg") && strcmp(s, "rad")))
+        return lo_error_set(err, LO_EINVAL, doc_ptr(p, sizeof p, pointer, "/angle_unit"),
+                            "'angle_unit' must be \"deg\" or \"rad\"");
+    *deg = !strcmp(s, "deg");
+    return 0;
+}
+
 /* ------------------------------------------------------------------------ JSON
  * inline arrays */
 
@@ -274,15 +290,8 @@ static int parse_arrays(const json_t *obj, const char *pointer, int max_samples,
         return lo_error_set(err, LO_EINVAL, doc_ptr(p, sizeof p, pointer, "/signals"),
                             "'signals' must be an object of arrays named as model coordinates "
                             "(e.g. \"knee_angle_r\": [...])");
-    int deg = 1;
-    const json_t *au = json_object_get(obj, "angle_unit");
-    if (au) {
-        const char *s = json_string_value(au);
-        if (!s || (strcmp(s, "deg") && strcmp(s, "rad")))
-            return lo_error_set(err, LO_EINVAL, doc_ptr(p, sizeof p, pointer, "/angle_unit"),
-                                "'angle_unit' must be \"deg\" or \"rad\"");
-        deg = !strcmp(s, "deg");
-    }
+    int deg, rc_unit = parse_angle_unit(obj, pointer, &deg, err);
+    if (rc_unit) return rc_unit;
     lo_tracking *tr = tracking_alloc(n);
     if (!tr) return lo_error_set(err, LO_ENOMEM, pointer, "out of memory");
     snprintf(tr->origin, sizeof tr->origin, "arrays");
@@ -604,11 +613,11 @@ int lo_tracking_parse_csv(const char *text, size_t len, int angle_unit_deg, cons
         do
             m = next_line(&peek, units, LO_LINE_MAX);
         while (m >= 0 && (blank(units) || units[0] == '#'));
-        double dummy;
+        double first_value; /* only whether the units row's first field parses as a number */
         char *ufields[LO_TRACKING_MAX_COLUMNS + 1];
         if (m >= 0) {
             int nu = split(units, delim, ufields, LO_TRACKING_MAX_COLUMNS + 1);
-            if (nu > 0 && parse_number(ufields[0], &dummy) != 0) {
+            if (nu > 0 && parse_number(ufields[0], &first_value) != 0) {
                 r = peek;
                 if (nu != nf)
                     rc = lo_error_set(err, LO_EINVAL, pointer,
@@ -878,15 +887,8 @@ int lo_tracking_from_json(const json_t *tracking, const char *pointer, int max_s
                                 "the content has %zu bytes; the limit is %ld bytes", len,
                                 max_bytes);
         const char *text = json_string_value(content);
-        int deg = 1;
-        const json_t *au = json_object_get(tracking, "angle_unit");
-        if (au) {
-            const char *s = json_string_value(au);
-            if (!s || (strcmp(s, "deg") && strcmp(s, "rad")))
-                return lo_error_set(err, LO_EINVAL, doc_ptr(p, sizeof p, pointer, "/angle_unit"),
-                                    "'angle_unit' must be \"deg\" or \"rad\"");
-            deg = !strcmp(s, "deg");
-        }
+        int deg, rc_unit = parse_angle_unit(tracking, pointer, &deg, err);
+        if (rc_unit) return rc_unit;
         if (!strcmp(f, "csv"))
             rc = lo_tracking_parse_csv(text, len, deg, cp, max_samples, &tr, err);
         else if (!strcmp(f, "mot"))
@@ -897,6 +899,7 @@ int lo_tracking_from_json(const json_t *tracking, const char *pointer, int max_s
             if (!doc)
                 return lo_error_set(err, LO_EPARSE, cp, "line %d, column %d: %s", je.line,
                                     je.column, je.text);
+            const json_t *au = json_object_get(tracking, "angle_unit");
             if (au && json_is_object(doc) && !json_object_get(doc, "angle_unit"))
                 json_object_set(doc, "angle_unit", (json_t *)au);
             /* errors inside point at the content; name the element in the sentence */
