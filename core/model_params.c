@@ -99,7 +99,7 @@ void lo_model_params_default(lo_model_params *p)
     p->boot = (lo_boot_mass){2.2, {0.04, -0.02}, 0.03};
     p->binding = (lo_boot_mass){2.2, {0.06, -0.12}, 0.066};
 
-    p->snow = (lo_snow_params){.stiffness = 1e4,
+    p->snow = (lo_snow_params){.stiffness = 7e3,
                                .damping = 1.5,
                                .damping_speed = 0.5,
                                .y0 = 2e-3,
@@ -284,11 +284,12 @@ static const param_def defs[] = {
     {"snow.stiffness", 0, 1, OFF(snow.stiffness), 1e3, 1e9, "N/m",
      "[E] calibrated: lumped series compliance (snow + ski + plate/binding + boot sole/liner + "
      "heel pad + shank soft tissue) chosen on the model's own landing against the paper's peak "
-     "snow force (6.92 BW at 33 ms; the softest value with its peak within 50 ms); the snow "
-     "alone would be 1.5e6-1.5e7 (Moessner et al. hardness); data/README.md, snow.h",
+     "snow force (6.92 BW at 33 ms): of 1e4 / 7e3 / 5e3, the value whose first ski's peak is "
+     "nearest (8.1 / 7.0 / 6.0 BW); the snow alone would be 1.5e6-1.5e7 (Moessner et al. "
+     "hardness); docs/PARAMETERS.md, data/README.md",
      1,
-     "normal contact stiffness per ski segment (default 1e4: ~5 mm standing, ~30 mm at a 7 BW "
-     "peak)"},
+     "normal contact stiffness per ski segment (default 7e3: ~6 mm standing, ~85 mm under one "
+     "ski's 7 BW peak)"},
     {"snow.damping", 0, 1, OFF(snow.damping), 0, 10, "s/m",
      "[E] 1.5 s/m for the well-damped lumped contact, docs/PARAMETERS.md section 6 "
      "(snow.h)",

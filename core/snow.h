@@ -24,11 +24,12 @@
  * 2006), then the compacting snow. Its stiffness is not published for Heinrich's model; it is a
  * calibrated estimate (data/README.md, "Calibration"): on the model's own landing, 40 nodes,
  * the peak snow normal force was 23.1 / 19.9 / 13.7 / 10.4 BW at 36 / 41 / 46 / 66 ms after
- * first contact for 1e5 / 3e4 / 1e4 / 5e3 N/m per segment (the paper: 6.92 BW at 33 ms). The
- * default, 1e4 N/m per segment (9e4 N/m per ski, half gait2d's 2e5 N/m per shod foot), is the
- * softest whose peak stays within the paper's first 50 ms: ~5 mm deep standing, ~30 mm at a
- * 7 BW peak. The peak's remaining excess is the slap of both skis' bulk within a few ms of
- * each other after the tail-first contact (the flexible tail carries < 0.5 BW), see STUDY.md.
+ * first contact for 1e5 / 3e4 / 1e4 / 5e3 N/m per segment on the first (tail-first) template.
+ * On the present template (a nearly flat right ski, the left 45 ms later) each ski's own peak
+ * is its lower leg and equipment (about 12 kg) stopped on the contact, F ~ v sqrt(9 k m): the
+ * right ski's peak was 8.1 / 7.0 / 6.0 BW for 1e4 / 7e3 / 5e3 N/m (the paper: 6.92 BW at
+ * 33 ms). The default, 7e3 N/m per segment (6.3e4 N/m per ski, a third of gait2d's 2e5 N/m per
+ * shod foot), is the nearest: ~6 mm deep standing, ~85 mm under one ski's 7 BW peak.
  * A force-capped (crushing) snow was tried and not adopted: without a history state it is
  * reversible, and it lowered the peak only at 45-85 mm of penetration.
  *

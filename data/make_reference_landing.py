@@ -113,6 +113,7 @@ ANKLE_TD_R = 13.0        # right ankle dorsiflexion at touchdown [deg]: 2 deg be
 KNEE_R = [(0.0, None, 300.0),  # None: the knee of the touchdown posture
           (T_PEAK, POSTURE_R["knee"], 900.0), (0.10, 72.0, 300.0),
           (T1, 95.0, 0.0), (T1 + 0.1, 93.0, -20.0)]
+KNEE_L_PEAK_RATE = 700.0  # the left knee's flexion rate at 33 ms when the left lands before it [deg/s]
 ANKLE_TD_L = 13.0        # left ankle dorsiflexion at its touchdown [deg]
 KNEE_L = [(None, None, 400.0),   # None, None: at T_LEFT, the knee of its touchdown posture
           (0.10, 77.0, 280.0),
@@ -120,6 +121,12 @@ KNEE_L = [(None, None, 400.0),   # None, None: at T_LEFT, the knee of its touchd
 PRE_RATE_KNEE = -50.0    # knee flexion rate before touchdown [deg/s] (extending towards the snow)
 PRE_RATE_THIGH = -40.0   # thigh angle rate before touchdown [deg/s] (ankle nearly constant)
 PRE_RATE_PITCH = 0.0     # ski pitch rate before touchdown [deg/s]
+# The left leg's own rates before its touchdown [deg/s]: it flexes at the knee and the hip as it
+# nears the snow, so that its ski arrives at about 2 m/s instead of the hip's 4 m/s (the trailing
+# leg lands softly; with the right leg's rates its ski hit at 4 m/s and made a second impact peak
+# of 5-6 BW at 57-66 ms, larger than the right's own: the template sweep in data/README.md).
+PRE_RATE_KNEE_L = 300.0
+PRE_RATE_THIGH_L = 250.0
 # The lumped contact gives: a flat ski sinks d = F / (9 k) under a normal force F. The template's
 # closure puts the ski's lowest point d below the snow surface, with the normal-force profile n(t)
 # shared between the skis: the right carries all of it until the left lands, then its share falls
@@ -127,7 +134,7 @@ PRE_RATE_PITCH = 0.0     # ski pitch rate before touchdown [deg/s]
 # touchdown speed cannot both hold with a flat ski (the hip falls 15 cm in 33 ms; the leg's
 # reach in the paper's posture is 9 cm shorter than at touchdown).
 BODY_WEIGHT_N = 779.0      # body weight [N] (model_params.c body_mass 779/9.81 kg; the BW unit)
-SNOW_K = 1.0e4           # snow.stiffness per ski segment [N/m] (model_params.c; keep in step)
+SNOW_K = 7.0e3           # snow.stiffness per ski segment [N/m] (model_params.c; keep in step)
 SHARE_RAMP = 0.05        # the load's move to an even split after the left touchdown [s]
 TILT = [(-0.2, -22.0, -40.0), (0.0, -26.5, -60.0), (T_PEAK, None, -60.0), (0.15, -33.0, -40.0),
         (T1, -36.0, -10.0), (T1 + 0.1, -36.5, 0.0)]   # None: from the paper's trunk lean
@@ -332,7 +339,10 @@ class Landing:
         # left leg: thigh at its touchdown from the closure with the hip height then
         hL = interp(tr, T_LEFT, 1)
         thigh0_l, knee0_l = self.touchdown_posture(hL, PITCH_TD_L, ANKLE_TD_L)
-        knee_l = [(T_LEFT, knee0_l, KNEE_L[0][2])] + KNEE_L[1:]
+        knee_l = [(T_LEFT, knee0_l, KNEE_L[0][2])]
+        if T_LEFT < T_PEAK - 0.005:   # the left ski down before the peak: the paper's left knee then
+            knee_l.append((T_PEAK, POSTURE_L["knee"], KNEE_L_PEAK_RATE))
+        knee_l += KNEE_L[1:]
         for t in times:
             if t < 0:
                 ty = self.h0 - self.v0 * t - 0.5 * G * c * t * t
@@ -352,9 +362,11 @@ class Landing:
                     thigh = solve_thigh(need, knee, clamp=True)
                     self.shortfall = max(self.shortfall, need - leg_height(thigh, knee))
                 else:
-                    knee = knots_k[0][1] + PRE_RATE_KNEE * (t - t_td)
+                    rk, rt = ((PRE_RATE_KNEE, PRE_RATE_THIGH) if side == "r" else
+                              (PRE_RATE_KNEE_L, PRE_RATE_THIGH_L))
+                    knee = knots_k[0][1] + rk * (t - t_td)
                     pitch = knots_p[0][1] + PRE_RATE_PITCH * (t - t_td)
-                    thigh = thigh_td + PRE_RATE_THIGH * (t - t_td)
+                    thigh = thigh_td + rt * (t - t_td)
                 shank = thigh - knee
                 clearance = ty - leg_height(thigh, knee) - ankle_over_contact(pitch)
                 legs.append((side, thigh - tilt, knee, pitch - shank, clearance))
@@ -374,6 +386,7 @@ class Landing:
 
 
 def write_files(outdir, base, times, sig, noise, all_formats, note=None):
+    os.makedirs(outdir, exist_ok=True)
     names = ["time"] + SIGNALS
     units = ["s"] + ["m" if k in ("trunk_tx", "trunk_ty") else "deg" for k in SIGNALS]
     rows = []
@@ -456,6 +469,7 @@ def write_synthesis(res, path):
 
 SETTABLE = ("T_LEFT", "PITCH_TD_R", "T_FLAT_R", "PITCH_TD_L", "FLAT_AFTER_L", "ANKLE_TD_R",
             "ANKLE_TD_L", "SNOW_K", "SHARE_RAMP", "PRE_RATE_KNEE", "PRE_RATE_THIGH",
+            "PRE_RATE_KNEE_L", "PRE_RATE_THIGH_L", "KNEE_L_PEAK_RATE",
             "IMPACT_K_RISE", "IMPACT_K_DECAY", "PLATEAU_RISE", "V_ALONG")
 SETTINGS = []            # the --set assignments, for the provenance line
 
@@ -509,6 +523,7 @@ def main():
                     "--template" + "".join(" --set " + a for a in SETTINGS))
         return
     res, clean = resample_solution(args.from_solution, times)
+    os.makedirs(args.outdir, exist_ok=True)
     if os.path.abspath(args.from_solution) != os.path.abspath(
             os.path.join(args.outdir, "reference_synthesis.json")):
         write_synthesis(res, os.path.join(args.outdir, "reference_synthesis.json"))
@@ -530,6 +545,11 @@ def main():
         clean = land.build(times)
         at = Landing(args.slope)
         exact = at.build([T_PEAK])
+        # the left ski's and the hip's normal speeds over the last 5 ms before the left touchdown
+        near = Landing(args.slope)
+        pre = near.build([T_LEFT - 0.006, T_LEFT - 0.001])
+        ski_speed_l = (near.clear_l[0] - near.clear_l[1]) / 0.005
+        hip_speed_l = (pre["trunk_ty"][0] - pre["trunk_ty"][1]) / 0.005
         ipk = max(range(n), key=lambda i: -clean["knee_angle_r"][i])
         ipl = max(range(n), key=lambda i: -clean["knee_angle_l"][i])
         summ = {
@@ -549,6 +569,8 @@ def main():
             "at_touchdown": {k: clean[k][times.index(0.0)] for k in SIGNALS},
             "left_touchdown_s": T_LEFT,
             "at_left_touchdown": {k: v[0] for k, v in Landing(args.slope).build([T_LEFT]).items()},
+            "left_ski_speed_before_td_m_s": ski_speed_l,
+            "hip_speed_before_left_td_m_s": hip_speed_l,
             "at_t1": {k: clean[k][-1] for k in SIGNALS},
             "peak_knee_flexion_time_s": {"r": times[ipk], "l": times[ipl]},
             "samples": n, "first_time_s": times[0], "last_time_s": times[-1],

@@ -59,6 +59,7 @@ typedef struct study_opts {
     int nodes, max_iter, plots, quiet, nsweep, cold, mesh_check;
     double t0, t1, refine, tol, acl_weight, max_wall_s;
     const char *acl_form; /* "mean" | "integral" | NULL (the job default, mean) */
+    const char *scheme;   /* "backward_euler" | "midpoint" | NULL (the job default) */
     double sweep[MAX_SWEEP];
 } study_opts;
 
@@ -80,6 +81,7 @@ static void usage(FILE *out)
             "  --model FILE      model file overriding the default skier (landopt model describe)\n"
             "  --nodes N         collocation nodes (default: the job default, 60)\n"
             "  --t0 T, --t1 T    first and last node time [s] (default -0.1, 0.27)\n"
+            "  --scheme S        collocation rule: backward_euler (the job default) or midpoint\n"
             "  --refine F        node density factor around touchdown (default: the job default, 4;\n"
             "                    1 is uniform)\n"
             "  --tol X           IPOPT tolerance (default: the job default, 1e-4; constr_viol_tol\n"
@@ -283,6 +285,7 @@ static json_t *build_inputs(const study_opts *o, lo_error *err)
     if (isfinite(o->t0)) json_object_set_new(grid, "t0", json_real(o->t0));
     if (isfinite(o->t1)) json_object_set_new(grid, "t1", json_real(o->t1));
     if (isfinite(o->refine)) json_object_set_new(grid, "touchdown_refine", json_real(o->refine));
+    if (o->scheme) json_object_set_new(grid, "scheme", json_string(o->scheme));
     json_object_set_new(in, "grid", grid);
     /* the job's solver defaults (cli.h); --tol and --solver override */
     json_t *solver = json_object();
@@ -702,6 +705,7 @@ enum {
     KEY_MAX_WALL,
     KEY_ACL_WEIGHT,
     KEY_ACL_FORM,
+    KEY_SCHEME,
     KEY_SWEEP
 };
 
@@ -725,6 +729,7 @@ static const lo_cli_opt study_options[] = {{"no-plots", KEY_NO_PLOTS, 0},
                                            {"max-wall", KEY_MAX_WALL, 1},
                                            {"acl-weight", KEY_ACL_WEIGHT, 1},
                                            {"acl-form", KEY_ACL_FORM, 1},
+                                           {"scheme", KEY_SCHEME, 1},
                                            {"sweep", KEY_SWEEP, 1},
                                            {NULL, 0, 0}};
 
@@ -792,6 +797,9 @@ static int on_study_opt(void *ctx, int key, const char *v)
         break;
     case KEY_ACL_FORM:
         o->acl_form = v;
+        break;
+    case KEY_SCHEME:
+        o->scheme = v;
         break;
     case KEY_SWEEP:
         bad = parse_weights(v, o->sweep, &o->nsweep);

@@ -48,12 +48,12 @@ P = {x["name"]: x for x in d["parameters"]}
 for x in d["parameters"]:
     assert x["unit"] and x["provenance"] and x["doc"] and isinstance(x["estimate"], bool), x
     assert x["pointer"] == "/" + x["name"].replace(".", "/"), x
-assert P["snow.stiffness"]["value"] == 1e4 and P["snow.stiffness"]["estimate"]
+assert P["snow.stiffness"]["value"] == 7e3 and P["snow.stiffness"]["estimate"]
 assert P["snow.stiffness"]["unit"] == "N/m"
 assert len(P["ski.joint_stiffness"]["value"]) == 8
 assert "snow.stiffness" in d["estimates"] and "body.mass" not in d["estimates"]
 assert abs(d["body_weight"] - 779.0) < 1e-6
-assert d["model"]["snow"]["stiffness"] == 1e4 and "knee" in d["model"]
+assert d["model"]["snow"]["stiffness"] == 7e3 and "knee" in d["model"]
 print("describe ok: %d parameters, %d estimates, hash %s" % (len(P), len(d["estimates"]),
                                                               d["model_hash"]))
 EOF

@@ -43,8 +43,18 @@ if not s["left_touchdown_s"] > 0.033:
 near("template's peak normal force (hip as centre of mass)", s["peak_normal_bw"], 6.92, 0.1)
 for side in "rl":
     near("peak knee flexion time " + side, s["peak_knee_flexion_time_s"][side], 0.27, 1e-9)
-if not (s["min_clearance_before_td_r_m"] > 0.01 and s["min_clearance_before_td_l_m"] > 0.01):
-    sys.exit("FAIL: a ski touches the snow before its touchdown")
+# clear of the snow at every 200 Hz sample before its touchdown (the last is 5 ms before it: the
+# right ski falls at 5 m/s, the left, giving way, at about 2 m/s: >= 5 mm)
+if not (s["min_clearance_before_td_r_m"] > 0.005 and s["min_clearance_before_td_l_m"] > 0.005):
+    sys.exit("FAIL: a ski touches the snow before its touchdown: %.4f / %.4f m" % (
+        s["min_clearance_before_td_r_m"], s["min_clearance_before_td_l_m"]))
+# the trailing leg gives way (data/README.md, Template construction 4): its ski approaches the
+# snow at well under the hip's normal speed, so that it makes no second impact of its own
+print("left ski %.2f m/s, hip %.2f m/s before the left touchdown" % (
+    s["left_ski_speed_before_td_m_s"], s["hip_speed_before_left_td_m_s"]))
+if not (0.5 < s["left_ski_speed_before_td_m_s"] < 0.6 * s["hip_speed_before_left_td_m_s"]):
+    sys.exit("FAIL: the left ski approaches at %.2f m/s, the hip at %.2f" % (
+        s["left_ski_speed_before_td_m_s"], s["hip_speed_before_left_td_m_s"]))
 # the three formats carry the same samples
 rows = [r for r in csv.reader(open(data + "/reference_landing.csv")) if r and not r[0].startswith("#")]
 head, units, body = rows[0], rows[1], rows[2:]
@@ -69,5 +79,23 @@ for j, name in enumerate(head[1:], 1):
     sd = math.sqrt(sum(x * x for x in d) / len(d))
     if not 0.6 * sig[name] < sd < 1.4 * sig[name]:
         sys.exit("FAIL: noise of %s is %.4f, stated %.4f" % (name, sd, sig[name]))
-print("PASS test_study_data")
+print("PASS template and reference checks")
 PY
+
+# The synthesis job the procedure writes is valid JSON with every option (MODEL= and WARM= were
+# once pasted into the here-document unquoted: invalid JSON)
+echo '{"snow": {"stiffness": 6500}}' >"$tmp/model.json"
+echo '{"status": "optimal", "time": [0, 1]}' >"$tmp/warm.json"
+JOB_ONLY="$tmp/job.json" MODEL="$tmp/model.json" WARM="$tmp/warm.json" NODES=40 \
+    SOLVER='"tol": 1e-3' LANDOPT="${LANDOPT:-/bin/true}" SET='T_LEFT=0.05' \
+    "$src/scripts/make-reference-landing" >/dev/null
+python3 - "$tmp/job.json" "$src/data/synthesis_sigma.json" <<'PY'
+import json, sys
+j = json.load(open(sys.argv[1]))["inputs"]
+assert j["model"] == {"snow": {"stiffness": 6500}}, j.get("model")
+assert j["warm_start"]["result"]["status"] == "optimal", j.get("warm_start")
+assert j["grid"]["nodes"] == 40 and j["solver"]["tol"] == 1e-3, (j["grid"], j["solver"])
+assert j["sigma"] == json.load(open(sys.argv[2])), "the synthesis sigma is not data/synthesis_sigma.json"
+print("synthesis job: model, warm start, grid, solver and sigma as given")
+PY
+echo "PASS test_study_data"

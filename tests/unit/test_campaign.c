@@ -274,7 +274,7 @@ static void sample_job_perturbs_the_data(void)
     EXPECT_NEAR(sig(job, "trunk_ty", 0) - tr->v[LO_Q_TRUNK_TY][0], -0.5 * tr->t[0], 1e-12);
     const json_t *model = json_object_get(json_object_get(job, "inputs"), "model");
     double k_snow = json_number_value(json_object_get(json_object_get(model, "snow"), "stiffness"));
-    printf("snow.stiffness: %g (base 1e4 x 1.5)\n", k_snow);
+    printf("snow.stiffness: %g (base 7e3 x 1.5)\n", k_snow);
     EXPECT_NEAR(k_snow, lo_job_base_params()->snow.stiffness * 1.5, 1e-6);
     const json_t *f0 =
         json_object_get(json_object_get(json_object_get(model, "knee"), "f100"), "value");

@@ -276,7 +276,7 @@ static void test_statics(void)
         x0[LO_X_LCE + i] = 1;
     x0[LO_Q_TRUNK_TY] = 1.0;
     x0[LO_Q_TRUNK_TY] += 0.002 - lowest_contact(m, x0); /* released 2 mm above the snow */
-    /* 2.5 s: the lumped contact (1e4 N/m per segment, snow.h) rings at ~3 Hz under the
+    /* 2.5 s: the lumped contact (the default stiffness, snow.h) rings at ~3 Hz under the
      * 94 kg skier and its Hunt-Crossley damping settles it within about 2 s */
     double h = 1e-3, T = 2.5;
     int n = (int)(T / h + 0.5) + 1, nout;
@@ -374,13 +374,15 @@ static void drop_run(lo_model *m, const double *x0, double a, double h, int prin
     free(traj);
 }
 
-/* The drop of issue #3, measured again with the calibrated lumped contact (1e4 N/m per segment,
- * snow.h): peak ~14.6 BW about 24 ms after contact at a = 0.5, ~99 mm of lumped deformation.
- * What the measurements show (a scratch variant of this drop, data/README.md "Calibration"):
+/* The drop of issue #3, measured again with the calibrated lumped contact (7e3 N/m per segment,
+ * snow.h): peak 13.5 BW 29.5 ms after contact at a = 0.5, 10.1 BW at a = 0.05 (LO_DROP_A=0.05;
+ * at 1e4 N/m: 14.6 BW at 24 ms, ~99 mm of lumped deformation, and 11.5 BW at a = 0.05).
+ * What the measurements show (a scratch variant of this drop at 1e4 N/m, data/README.md
+ * "Calibration"):
  * the hip hardly slows while the peak builds (5.03 -> 4.7 m/s in the first 25 ms at a = 0.05),
  * so the peak is not the trunk arriving through a rigid leg column; it is the snow stopping the
  * legs and the equipment (the impulse of the first 25 ms matches ~30 kg brought from 5 m/s to
- * rest). With near-passive muscles (a = 0.05) it is 11.5 BW, with the boots, bindings and ski
+ * rest). With near-passive muscles (a = 0.05) it was 11.5 BW, with the boots, bindings and ski
  * segments made nearly massless 8.8 BW: the leg segments carry most of it, the equipment the
  * rest. The old stiff contact (1e6 N/m, unsaturated Hunt-Crossley) gave 81 BW at 0.5 ms,
  * growing as the step shrank; the timing and convergence checks below fail for it. The paper's
@@ -408,7 +410,7 @@ static void test_drop(void)
             Fp[0] / BW, Fp[1] / BW, Fp[2] / BW);
     for (int i = 0; i < 3; i++) {
         EXPECT_TRUE(tc[i] >= 0 && tc[i] < 0.01);
-        /* REGRESSION BOUND, not an oracle: a band around the observed ~14.6 BW (the snow
+        /* REGRESSION BOUND, not an oracle: a band around the observed ~13.5 BW (the snow
          * carries the landing without the old contact's 50-80 BW spike). The physics oracle of
          * this drop is the momentum balance in drop_run (impulse = momentum change). */
         EXPECT_RANGE(Fp[i] / BW, 2.0, 40.0);
