@@ -27,10 +27,16 @@ static const int tracked[9] = {LO_Q_TRUNK_TX, LO_Q_TRUNK_TY, LO_Q_TRUNK_TILT,
                                LO_Q_HIP_R,    LO_Q_KNEE_R,   LO_Q_ANKLE_R,
                                LO_Q_HIP_L,    LO_Q_KNEE_L,   LO_Q_ANKLE_L};
 
-void lo_feasibility_defaults(lo_feasibility_tol *tol)
+/* The penetration limit: the depth at which one flat, evenly sunk ski carries 15 BW (about twice
+ * the paper's 6.92 BW peak; the lumped contact has LO_NSKISEG points per ski) [m]. */
+#define FEAS_PEN_BW 15.0
+
+void lo_feasibility_defaults(const lo_model *m, lo_feasibility_tol *tol)
 {
+    const lo_model_params *p = lo_model_params_of(m);
     tol->contact_tol = 2e-3;
-    tol->penetration_tol = 120e-3;
+    tol->penetration_tol =
+        FEAS_PEN_BW * lo_model_params_body_weight(p) / (LO_NSKISEG * p->snow.stiffness);
     tol->float_tol = 5e-3;
     tol->brake_tol = 9.81;
 }
@@ -63,7 +69,7 @@ int lo_feasibility_check(lo_model *m, const lo_tracking *tr, double t0, double t
 {
     lo_feasibility_tol def;
     if (!tol) {
-        lo_feasibility_defaults(&def);
+        lo_feasibility_defaults(m, &def);
         tol = &def;
     }
     memset(out, 0, sizeof *out);
@@ -139,10 +145,11 @@ int lo_feasibility_check(lo_model *m, const lo_tracking *tr, double t0, double t
     if (pen)
         len += snprintf(out->message + len, sizeof out->message - (size_t)len,
                         "the data put the %s ski's segment under the boot %.0f mm into the "
-                        "snow at t = %.3f s (the legs at the data's angles are longer than the "
-                        "hip height allows; lower trunk_ty there or flex the joints). ",
+                        "snow at t = %.3f s, deeper than the %.0f mm at which a flat ski would "
+                        "carry 15 BW (the legs at the data's angles are longer than the hip "
+                        "height allows; lower trunk_ty there or flex the joints). ",
                         out->max_penetration_side ? "left" : "right", 1e3 * out->max_penetration,
-                        out->max_penetration_t);
+                        out->max_penetration_t, 1e3 * tol->penetration_tol);
     if (flo && len < (int)sizeof out->message)
         snprintf(out->message + len, sizeof out->message - (size_t)len,
                  "the data decelerate the hip by %.0f m/s^2 beyond gravity at t = %.3f s while "

@@ -20,10 +20,11 @@
  *     from the first contact);
  * and a verdict: ok when neither penetration nor floating exceed their tolerances.
  *
- * Tolerances (lo_feasibility_defaults): contact 2 mm, penetration 120 mm (the lumped contact,
- * 1e4 N/m per segment, deforms ~30 mm at a 7 BW peak spread over both skis, and the model's own
- * reference landing pushes the right boot's segment 95 mm deep at its 15 BW peak, snow.h and
- * data/STUDY.md: data asking more than that are longer-legged than the model), floating 5 mm of
+ * Tolerances (lo_feasibility_defaults, from the model): contact 2 mm; penetration the depth at
+ * which one flat, evenly sunk ski carries 15 BW, about twice the paper's peak: 15 BW / (9
+ * snow.stiffness), 185 mm at the default 7e3 N/m per segment (the model's own reference landing
+ * pushes the right boot's segment 124 mm deep at its 7.3 BW peak, its centre of pressure 14 cm
+ * ahead of the ankle; data asking more are longer-legged than the model); floating 5 mm of
  * clearance and 1 g of unexplained deceleration (a spline through measured data carries
  * acceleration noise).
  * Units: SI (m, s, m/s, m/s^2).
@@ -42,7 +43,7 @@ typedef struct lo_feasibility_tol {
     double brake_tol;       /* unexplained normal deceleration allowed while floating [m/s^2] */
 } lo_feasibility_tol;
 
-void lo_feasibility_defaults(lo_feasibility_tol *tol);
+void lo_feasibility_defaults(const lo_model *m, lo_feasibility_tol *tol);
 
 typedef struct lo_feasibility {
     int ok;                      /* 1: neither penetration nor floating beyond tolerance */

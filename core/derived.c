@@ -76,6 +76,39 @@ static double snow_force(const lo_derived_node *nd, int i)
     return f[0][axis] / nd->body_weight + f[1][axis] / nd->body_weight;
 }
 
+/* ------------------------------------------------ centre of pressure and the knee's lever */
+
+#define NCOP 4
+
+static const char *cop_item(int i)
+{
+    static const char *const names[NCOP] = {"r_cop_ahead_of_ankle", "l_cop_ahead_of_ankle",
+                                            "r_knee_ahead_of_cop", "l_knee_ahead_of_cop"};
+    return names[i];
+}
+
+/* The centre of pressure of one ski's normal snow force along the slope (x, downhill), from the
+ * contact points' normal forces, relative to that leg's ankle (items 0, 1) and the knee's
+ * distance ahead of it (items 2, 3: the lever of the ski's normal force about the knee, the
+ * quantity that with the force sets the knee moment in a quasi-static reading). The shank of
+ * side s is body 2 + 3 s in model.h's body order (trunk, thigh, shank, foot per leg); its
+ * proximal point is the knee, its distal point the ankle. Undefined (NaN) while the ski carries
+ * less than 1 % of body weight. [m] */
+static double snow_cop(const lo_derived_node *nd, int i)
+{
+    if (!nd->have_outputs || nd->k == 0) return NAN;
+    int side = i % 2, first = side * LO_NSKISEG, shank = 2 + 3 * side;
+    double fsum = 0.0, mx = 0.0;
+    for (int c = first; c < first + LO_NSKISEG; c++) {
+        fsum += nd->out.contact_force[c][1];
+        mx += nd->out.contact_force[c][1] * nd->out.contact_point[c][0];
+    }
+    if (!(fsum > 0.01 * nd->body_weight)) return NAN;
+    double cop = mx / fsum;
+    const double(*shank_pts)[2] = nd->out.body_points[shank];
+    return i < 2 ? cop - shank_pts[1][0] : shank_pts[0][0] - cop;
+}
+
 /* ------------------------------------------------------------------------------- knee loads */
 
 static const char *knee_n_item(int i)
@@ -158,6 +191,10 @@ static const lo_derived_info table[] = {
      "ankle plantarflexion positive (the paper's signs)"},
     {"snow/%s_bw", "BW", NSNOW, snow_item, snow_force,
      "the snow's force on each ski and on both, normal and tangential to the slope"},
+    {"snow/%s_m", "m", NCOP, cop_item, snow_cop,
+     "centre of pressure of each ski's normal force along the slope, ahead (downhill) of the "
+     "ankle, and the knee's distance ahead of it (the lever of that force about the knee); NaN "
+     "while the ski carries under 1 % of body weight"},
     {"knee_r/%s", "N", NKNEE, knee_n_item, knee_r_n,
      "right knee: axial load, anterior shear, tibiofemoral contact force (eq. 6), ligament drawer "
      "load (eq. 7), ACL force (eq. 8)"},

@@ -3,7 +3,8 @@
  * every series name is unique and has a unit; the paper's conventions (knee flexion = -knee
  * angle, trunk lean = slope - tilt, moments in the paper's signs per kg, snow totals the sum of
  * the skis, knee loads in N and BW agree); node 0 reports no equation-of-motion forces; J_acl's
- * step is the window overlap times 1/2 ((F_R/c)^2 + (F_L/c)^2) and 0 outside the window.
+ * step is the window overlap times 1/2 ((F_R/c)^2 + (F_L/c)^2) and 0 outside the window; the
+ * centre of pressure of a flat, evenly sunk ski is its midpoint (ski.center_x ahead of the ankle).
  */
 #include <math.h>
 #include <stdio.h>
@@ -47,7 +48,7 @@ static void names_are_unique_with_units(void)
     }
     fprintf(stderr, "%d rows, %d series; first %s, last %s\n", nrows, total, seen[0],
             seen[total - 1]);
-    EXPECT_INT_EQ(total, LO_NMUS + 6 + 6 + 20 + 7);
+    EXPECT_INT_EQ(total, LO_NMUS + 6 + 6 + 4 + 20 + 7);
     char small[8];
     EXPECT_INT_EQ(lo_derived_name(&t[0], 0, small, sizeof small), LO_ELIMIT);
 }
@@ -108,9 +109,49 @@ static void conventions_follow_the_model(void)
     lo_model_destroy(m);
 }
 
+/* The centre of pressure, by hand: standing upright on flat skis (every coordinate 0, at rest)
+ * sunk 10 mm, the nine contact points of a ski are equally deep and carry equal forces, so the
+ * centre of pressure is their mean, the ski's midpoint: ski.center_x ahead of the ankle; with
+ * straight legs the knee is above the ankle, so the knee is center_x behind it. Lifted clear of
+ * the snow, the centre of pressure is undefined. */
+static void centre_of_pressure_by_hand(void)
+{
+    lo_model_params p;
+    lo_model_params_default(&p);
+    lo_model *m = NULL;
+    ASSERT_INT_EQ(lo_model_create(&p, &m, NULL), 0);
+    double x[LO_NX] = {0}, xdot[LO_NX] = {0};
+    for (int i = 0; i < LO_NMUS; i++)
+        x[LO_X_A + i] = 0.05, x[LO_X_LCE + i] = 1.0;
+    lo_model_outputs out;
+    x[LO_Q_TRUNK_TY] = 1.0;
+    ASSERT_INT_EQ(lo_model_outputs_eval(m, x, xdot, &out), 0);
+    x[LO_Q_TRUNK_TY] -= out.contact_point[0][1] + 0.010; /* every point 10 mm deep */
+    lo_derived_node nd;
+    ASSERT_INT_EQ(lo_derived_node_eval(m, 2, x, xdot, &nd), 0);
+    ASSERT_TRUE(nd.have_outputs);
+    for (int c = 1; c < LO_NCONTACT; c++)
+        EXPECT_NEAR(nd.out.contact_point[c][1], nd.out.contact_point[0][1], 1e-12);
+    const char *ahead[2] = {"snow/r_cop_ahead_of_ankle_m", "snow/l_cop_ahead_of_ankle_m"};
+    const char *lever[2] = {"snow/r_knee_ahead_of_cop_m", "snow/l_knee_ahead_of_cop_m"};
+    for (int sd = 0; sd < 2; sd++) {
+        double a = value_of(&nd, ahead[sd]), k = value_of(&nd, lever[sd]);
+        fprintf(stderr, "standing, side %d: cop %.6f m ahead of the ankle (ski.center_x %.3f), "
+                "knee %.6f m ahead of it\n", sd, a, p.ski.center_x, k);
+        EXPECT_NEAR(a, p.ski.center_x, 1e-9);
+        EXPECT_NEAR(k, -p.ski.center_x, 1e-9);
+    }
+    x[LO_Q_TRUNK_TY] += 0.2; /* in the air */
+    ASSERT_INT_EQ(lo_derived_node_eval(m, 2, x, xdot, &nd), 0);
+    EXPECT_TRUE(isnan(value_of(&nd, "snow/r_cop_ahead_of_ankle_m")));
+    EXPECT_TRUE(isnan(value_of(&nd, "snow/l_knee_ahead_of_cop_m")));
+    lo_model_destroy(m);
+}
+
 int main(void)
 {
     TEST_RUN(names_are_unique_with_units);
     TEST_RUN(conventions_follow_the_model);
+    TEST_RUN(centre_of_pressure_by_hand);
     return TEST_DONE();
 }

@@ -141,8 +141,17 @@ static void reference_landing_is_feasible(void)
             1e3 * f.max_penetration, f.max_float_brake, f.message);
     EXPECT_INT_EQ(f.ok, 1);
     EXPECT_TRUE(f.contact_t[0] < f.contact_t[1]);   /* right ski first (paper, section 3.1) */
-    EXPECT_RANGE(f.contact_t[0], -0.005, 0.005);    /* at the data's touchdown, t = 0 */
-    EXPECT_RANGE(f.contact_speed[0], 3.0, 6.0);     /* a 1.29 m landing: ~5 m/s normal */
+    /* the model's own landing drags the right tail from about 20 ms before the template's
+     * touchdown (data/README.md): its straight-ski lowest point touches then, pitching down
+     * onto the snow faster than the body's ~5 m/s (a 1.29 m landing) */
+    EXPECT_RANGE(f.contact_t[0], -0.025, 0.005);
+    EXPECT_RANGE(f.contact_speed[0], 3.0, 8.0);
+    lo_feasibility_tol tol;
+    lo_feasibility_defaults(m, &tol);
+    fprintf(stderr, "penetration limit %.1f mm (15 BW on one flat ski at %.0f N/m per segment)\n",
+            1e3 * tol.penetration_tol, p.snow.stiffness);
+    EXPECT_NEAR(tol.penetration_tol, 15 * 779.0 / (9 * p.snow.stiffness), 1e-9);
+    EXPECT_TRUE(f.max_penetration < tol.penetration_tol);
     EXPECT_TRUE(f.max_penetration > 0.01);          /* the model's landing does sink in */
     lo_tracking_destroy(tr);
     lo_model_destroy(m);
