@@ -192,19 +192,13 @@ int lo_opensim_emit(const json_t *res, int format, const char *title, char **tex
                             "the result has no series for this OpenSim file (the skier's q/, "
                             "qdot/, a/, u/ series, or loads); a selftest result has none");
     }
-    /* rows: the derived file starts where every column has a value (node 0 has no loads) */
+    /* rows: the derived file starts at node 1 when a column has no value at node 0 but has one
+     * at node 1 (node 0 has no loads); a column undefined at later nodes too (a ski's centre of
+     * pressure while it is in the air) is left out below rather than trimming the rows */
     int k0 = 0;
-    if (format == LO_FMT_DERIVED)
-        for (; k0 < n - 1; k0++) {
-            int all = 1;
-            for (int j = 0; j < ncol && all; j++)
-                all = isfinite(cell(&cols[j], k0));
-            if (all) break;
-            int some_later = 0; /* a column null at every node would trim everything */
-            for (int j = 0; j < ncol && !some_later; j++)
-                some_later = !isfinite(cell(&cols[j], k0)) && isfinite(cell(&cols[j], k0 + 1));
-            if (!some_later) break;
-        }
+    if (format == LO_FMT_DERIVED && n > 1)
+        for (int j = 0; j < ncol && !k0; j++)
+            k0 = !isfinite(cell(&cols[j], 0)) && isfinite(cell(&cols[j], 1));
     /* columns with a value that is not finite in the rows written are left out */
     int kept = 0, omitted = 0;
     char first_omitted[128] = "";
