@@ -25,6 +25,9 @@ int lo_derived_node_eval(lo_model *m, int k, const double *x, const double *xdot
     nd->body_mass = p->body_mass;
     nd->slope = p->slope;
     nd->have_outputs = lo_model_outputs_eval(m, x, xdot, &nd->out) == 0;
+    static const double zero_qdd[LO_NQ] = {0};
+    nd->have_static =
+        k > 0 && lo_model_inverse_dynamics(m, x, x + LO_X_QD, zero_qdd, nd->tau_static) == 0;
     for (int sd = 0; sd < 2; sd++)
         nd->have_knee[sd] =
             k > 0 && lo_knee_eval_jac(m, (enum lo_side)sd, x, xdot, &nd->knee[sd], NULL, NULL) == 0;
@@ -55,6 +58,17 @@ static double joint_moment(const lo_derived_node *nd, int i)
     if (!nd->have_outputs || nd->k == 0) return NAN;
     int c = joint_coord[i];
     return nd->out.net_moment[c] * lo_model_paper_moment_sign(c) / nd->body_mass;
+}
+
+/* The quasi-static part of the net joint moment: inverse dynamics at the node's q and qdot with
+ * zero accelerations, i.e. what gravity, the snow's forces and the velocity terms alone ask of
+ * the joint; net minus this is what the segments' inertia asks (in an impact, the lower leg and
+ * its equipment decelerating). Paper's signs, per kg [N m/kg]. */
+static double joint_moment_static(const lo_derived_node *nd, int i)
+{
+    if (!nd->have_static || nd->k == 0) return NAN;
+    int c = joint_coord[i];
+    return nd->tau_static[c] * lo_model_paper_moment_sign(c) / nd->body_mass;
 }
 
 /* ------------------------------------------------------------------------------ snow forces */
@@ -189,6 +203,9 @@ static const lo_derived_info table[] = {
     {"moment/%s_nm_per_kg", "N m/kg", NJOINT, joint_item, joint_moment,
      "net joint moment (inverse dynamics) per kg of body mass, hip extension, knee extension and "
      "ankle plantarflexion positive (the paper's signs)"},
+    {"moment/%s_quasistatic_nm_per_kg", "N m/kg", NJOINT, joint_item, joint_moment_static,
+     "the part of the net joint moment that gravity, the snow's forces and the velocity terms "
+     "ask (inverse dynamics with zero accelerations); net minus it is the segments' inertia"},
     {"snow/%s_bw", "BW", NSNOW, snow_item, snow_force,
      "the snow's force on each ski and on both, normal and tangential to the slope"},
     {"snow/%s_m", "m", NCOP, cop_item, snow_cop,

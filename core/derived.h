@@ -9,7 +9,9 @@
  * total in body weights [BW]; each knee's loads of eqs. 6-8 (axial and anterior shear load,
  * tibiofemoral contact force, ligament drawer load, ACL force) in N and BW; the joint angles in
  * the paper's reporting convention (trunk lean to the vertical, hip and knee flexion, ankle
- * dorsiflexion positive) [deg]. Also J_acl of eq. 10 re-integrated from the nodes.
+ * dorsiflexion positive) [deg]. Also J_acl of eq. 10 re-integrated from the nodes; and, not in
+ * the paper, the quasi-static part of each joint moment (what gravity, the snow and the velocity
+ * terms ask, the rest being the segments' inertia) and each ski's centre of pressure.
  *
  * Node 0: with backward Euler no collocation interval ties the first node's fibre lengths and
  * rates to the dynamics, so the forces that follow from them through the equations of motion
@@ -34,6 +36,10 @@ typedef struct lo_derived_node {
     double slope;          /* [rad] */
     int have_outputs;      /* lo_model_outputs_eval succeeded */
     lo_model_outputs out;  /* the model's outputs at the node */
+    int have_static;       /* tau_static was evaluated (k > 0) and is finite */
+    double tau_static[LO_NQ]; /* inverse dynamics with zero accelerations: the generalised
+                                 forces that balance gravity, the snow and the velocity terms
+                                 alone, model signs [N, N m] */
     int have_knee[2];      /* right, left: the knee model was evaluated (k > 0) and succeeded */
     lo_knee_loads knee[2]; /* right, left */
 } lo_derived_node;

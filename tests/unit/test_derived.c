@@ -48,7 +48,7 @@ static void names_are_unique_with_units(void)
     }
     fprintf(stderr, "%d rows, %d series; first %s, last %s\n", nrows, total, seen[0],
             seen[total - 1]);
-    EXPECT_INT_EQ(total, LO_NMUS + 6 + 6 + 4 + 20 + 7);
+    EXPECT_INT_EQ(total, LO_NMUS + 6 + 6 + 6 + 4 + 20 + 7);
     char small[8];
     EXPECT_INT_EQ(lo_derived_name(&t[0], 0, small, sizeof small), LO_ELIMIT);
 }
@@ -148,8 +148,53 @@ static void centre_of_pressure_by_hand(void)
     lo_model_destroy(m);
 }
 
+/* The quasi-static moment: with zero accelerations in xdot it is the net moment itself; the
+ * inertial rest, net minus quasi-static, is M(q) qddot's row, so linear in the accelerations:
+ * doubling them doubles it (the snow and velocity terms do not depend on qddot). */
+static void quasistatic_moment_is_the_zero_acceleration_part(void)
+{
+    lo_model_params p;
+    lo_model_params_default(&p);
+    lo_model *m = NULL;
+    ASSERT_INT_EQ(lo_model_create(&p, &m, NULL), 0);
+    double x[LO_NX], xdot[LO_NX], xdot2[LO_NX];
+    for (int k = 0; k < LO_NX; k++)
+        x[k] = 0.1 * sin(1.0 + k), xdot[k] = 0.3 * cos(2.0 + k);
+    x[LO_Q_TRUNK_TY] = 0.95; /* skis on the snow */
+    for (int i = 0; i < LO_NMUS; i++)
+        x[LO_X_A + i] = 0.3, x[LO_X_LCE + i] = 1.0;
+    const char *names[3] = {"hip_r", "knee_r", "ankle_l"};
+    lo_derived_node nd;
+    double inertial[3];
+    for (int pass = 0; pass < 3; pass++) {
+        for (int k = 0; k < LO_NX; k++) /* pass 0: accelerations zero; 1: xdot; 2: doubled */
+            xdot2[k] = (k >= LO_X_QD && k < LO_X_QD + LO_NQ) ? (pass == 0 ? 0 : pass * xdot[k])
+                                                             : xdot[k];
+        ASSERT_INT_EQ(lo_derived_node_eval(m, 2, x, xdot2, &nd), 0);
+        ASSERT_TRUE(nd.have_static);
+        for (int j = 0; j < 3; j++) {
+            char a[96], b[96];
+            snprintf(a, sizeof a, "moment/%s_nm_per_kg", names[j]);
+            snprintf(b, sizeof b, "moment/%s_quasistatic_nm_per_kg", names[j]);
+            double net = value_of(&nd, a), qs = value_of(&nd, b);
+            if (pass == 0) EXPECT_NEAR(net, qs, 1e-9 * (1 + fabs(net)));
+            if (pass == 1) inertial[j] = net - qs;
+            if (pass == 2) {
+                fprintf(stderr, "%s: inertial part %.6g, with the accelerations doubled %.6g\n",
+                        names[j], inertial[j], net - qs);
+                EXPECT_NEAR(net - qs, 2 * inertial[j], 1e-8 * (1 + fabs(inertial[j])));
+                EXPECT_TRUE(fabs(inertial[j]) > 1e-3);
+            }
+        }
+    }
+    ASSERT_INT_EQ(lo_derived_node_eval(m, 0, x, xdot, &nd), 0);
+    EXPECT_TRUE(isnan(value_of(&nd, "moment/knee_r_quasistatic_nm_per_kg")));
+    lo_model_destroy(m);
+}
+
 int main(void)
 {
+    TEST_RUN(quasistatic_moment_is_the_zero_acceleration_part);
     TEST_RUN(names_are_unique_with_units);
     TEST_RUN(conventions_follow_the_model);
     TEST_RUN(centre_of_pressure_by_hand);
