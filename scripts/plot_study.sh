@@ -13,7 +13,9 @@
 #   fig2_angles.<fmt>       trunk lean and hip, knee, ankle angles [deg], right and left columns,
 #                           the tracking data dotted (Figure 2)
 #   fig3_moments.<fmt>      hip, knee, ankle moments [N m/kg], paper signs (hip ext., knee ext.,
-#                           ankle plantarflexion positive) (Figure 3)
+#                           ankle plantarflexion positive) (Figure 3); dotted, the first
+#                           result's quasi-static part (gravity, snow, velocity terms; the gap
+#                           to its solid line is the segments' inertia)
 #   fig4_activations.<fmt>  the 16 activations, right and left columns (Figure 4)
 #   fig5_snow.<fmt>         snow normal force per ski and in total, tangential total [BW]
 #   fig6_sweep.<fmt>        peak ACL force vs the weight w (only with --sweep: a CSV with the
@@ -32,7 +34,7 @@ while [[ $# -gt 0 ]]; do
     --format) fmt="$2"; shift 2 ;;
     --slope) slope="$2"; shift 2 ;;
     --sweep) sweep="$2"; shift 2 ;;
-    -h | --help) sed -n '2,27p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
+    -h | --help) sed -n '2,29p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
     --) shift; break ;;
     -*) echo "plot_study.sh: unknown option $1 (--help)" >&2; exit 2 ;;
     *) break ;;
@@ -64,7 +66,9 @@ cols=(time knee_r/F_acl_bw knee_l/F_acl_bw
     a/iliopsoas_l a/glutei_l a/hamstrings_l a/rectus_femoris_l a/vasti_l a/gastrocnemius_l a/soleus_l a/tibialis_anterior_l
     snow/r_normal_bw snow/l_normal_bw snow/total_normal_bw snow/total_tangential_bw
     data/trunk_tilt data/hip_flexion_r data/knee_angle_r data/ankle_angle_r
-    data/hip_flexion_l data/knee_angle_l data/ankle_angle_l)
+    data/hip_flexion_l data/knee_angle_l data/ankle_angle_l
+    moment/hip_r_quasistatic_nm_per_kg moment/knee_r_quasistatic_nm_per_kg moment/ankle_r_quasistatic_nm_per_kg
+    moment/hip_l_quasistatic_nm_per_kg moment/knee_l_quasistatic_nm_per_kg moment/ankle_l_quasistatic_nm_per_kg)
 
 # extract FILE -> whitespace table of the columns above (header and units rows dropped)
 extract() {

@@ -6,7 +6,8 @@
 # knee, ankle [deg]; 8-10 left; 11-13 right hip, knee, ankle moments [N m/kg]; 14-16 left;
 # 17-24 right activations, 25-32 left (iliopsoas, glutei, hamstrings, rectus femoris, vasti,
 # gastrocnemius, soleus, tibialis anterior); 33-36 snow r, l, total normal, total tangential
-# [BW]; 37-43 data trunk_tilt, hip_r, knee_r, ankle_r, hip_l, knee_l, ankle_l [rad, model signs].
+# [BW]; 37-43 data trunk_tilt, hip_r, knee_r, ankle_r, hip_l, knee_l, ankle_l [rad, model signs];
+# 44-49 the quasi-static parts of the moments in 11-16 [N m/kg].
 
 set datafile missing "NaN"
 set style line 1 lc rgb "#1f4e9c" lw 2 dt 1
@@ -69,7 +70,7 @@ do for [j = 0:2] {
     do for [side = 0:1] {
         c = 11 + 3 * side + j
         set title (side == 0 ? "right " : "left ") . (j == 0 ? "hip" : j == 1 ? "knee" : "ankle")
-        plot A u 1:c w l ls 1 t LA, B u 1:c w l ls 2 t LB
+        plot A u 1:c w l ls 1 t LA, B u 1:c w l ls 2 t LB, A u 1:(column(c + 33)) w l ls 3 t LA." quasi-static"
     }
 }
 unset multiplot
