@@ -100,6 +100,9 @@ if [[ "$fmt" == png ]]; then
 else
     term="svg size %d,%d dynamic font 'DejaVu Sans,11'"
 fi
-gnuplot -e "A='$tmp/a.dat'; B='$tmp/b.dat'; OUT='$out'; EXT='$fmt'; TERM=\"$term\"; TPEAK='$tpeak'; SLOPE=$slope; SWEEP='$sweep'; LA='$(basename "$base" .csv)'; LB='$(basename "$mini" .csv)'" \
+# the quasi-static moments are drawn when the first CSV has them (results before they existed do not)
+qs=0
+grep -v '^#' "$base" | head -1 | grep -q 'moment/knee_r_quasistatic_nm_per_kg' && qs=1
+gnuplot -e "QS=$qs; A='$tmp/a.dat'; B='$tmp/b.dat'; OUT='$out'; EXT='$fmt'; TERM=\"$term\"; TPEAK='$tpeak'; SLOPE=$slope; SWEEP='$sweep'; LA='$(basename "$base" .csv)'; LB='$(basename "$mini" .csv)'" \
     "$here/plot/study.gp"
 ls "$out"/fig*."$fmt"

@@ -1,7 +1,8 @@
 # study.gp: the figures of Heinrich et al. (2020) from two extracted result tables.
 # Called by scripts/plot_study.sh, which sets A, B (tables), OUT (directory), EXT (png|svg),
 # TERM (a terminal format with two %d for width and height), TPEAK (time of the first result's
-# peak ACL force [s] or "NaN"), SLOPE (landing slope [deg]), SWEEP (CSV or ""), LA, LB (labels).
+# peak ACL force [s] or "NaN"), SLOPE (landing slope [deg]), SWEEP (CSV or ""), LA, LB (labels),
+# QS (1: the first table has the quasi-static moments, columns 44-49).
 # Table columns (plot_study.sh, cols): 1 time; 2-3 F_ACL r, l [BW]; 4 trunk lean; 5-7 right hip,
 # knee, ankle [deg]; 8-10 left; 11-13 right hip, knee, ankle moments [N m/kg]; 14-16 left;
 # 17-24 right activations, 25-32 left (iliopsoas, glutei, hamstrings, rectus femoris, vasti,
@@ -70,7 +71,11 @@ do for [j = 0:2] {
     do for [side = 0:1] {
         c = 11 + 3 * side + j
         set title (side == 0 ? "right " : "left ") . (j == 0 ? "hip" : j == 1 ? "knee" : "ankle")
-        plot A u 1:c w l ls 1 t LA, B u 1:c w l ls 2 t LB, A u 1:(column(c + 33)) w l ls 3 t LA." quasi-static"
+        if (QS) {
+            plot A u 1:c w l ls 1 t LA, B u 1:c w l ls 2 t LB, A u 1:(column(c + 33)) w l ls 3 t LA." quasi-static"
+        } else {
+            plot A u 1:c w l ls 1 t LA, B u 1:c w l ls 2 t LB
+        }
     }
 }
 unset multiplot
