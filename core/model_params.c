@@ -28,11 +28,11 @@
  * - Boot [E] (3.4): forward 7 N m/deg beyond a neutral lean of 15 deg, unloading at 60 %, rear
  *   35 N m/deg after 3 deg of free play, blend speed 0.5 rad/s (0.1 rad/s switched 40 % of
  *   the moment within +-0.1 rad/s; landing ankle speeds are 1-5 rad/s), smoothing 1 deg.
- * - Snow contact [E] (snow.h): 1e4 N/m per segment, the lumped series compliance of heel pad,
+ * - Snow contact [E] (snow.h): 7e3 N/m per segment, the lumped series compliance of heel pad,
  *   liner, boot sole, binding and plate, ski flattening, shank soft tissue and compacting snow
  *   (the snow alone would be 1.5e6-1.5e7 N/m per segment), calibrated on the model's own landing
- *   to the paper's peak snow force (the softest value whose peak stays within 50 ms: 13.7 BW
- *   at 46 ms; 1e5 gave 23.1 BW, 5e3 10.4 BW at 66 ms; data/README.md "Calibration").
+ *   to the paper's peak snow force (6.92 BW): of 1e4 / 7e3 / 5e3 the value whose right ski's
+ *   own peak is nearest (8.2-8.5 / 7.0 / 6.0 BW; data/README.md "Calibration").
  *   Hunt-Crossley 1.5 s/m [E] (well damped lumped tissue and snow), saturating at 0.5 m/s
  *   (rate factor 0.25..1.75; unsaturated, 0.75 s/m multiplied the force by 4.75 at 5 m/s and
  *   pulled points leaving faster than 1.33 m/s), smoothing y0 = 2 mm, gait2d's ContactY0 (the
@@ -285,7 +285,7 @@ static const param_def defs[] = {
      "[E] calibrated: lumped series compliance (snow + ski + plate/binding + boot sole/liner + "
      "heel pad + shank soft tissue) chosen on the model's own landing against the paper's peak "
      "snow force (6.92 BW at 33 ms): of 1e4 / 7e3 / 5e3, the value whose first ski's peak is "
-     "nearest (8.1 / 7.0 / 6.0 BW); the snow alone would be 1.5e6-1.5e7 (Moessner et al. "
+     "nearest (8.2-8.5 / 7.0 / 6.0 BW); the snow alone would be 1.5e6-1.5e7 (Moessner et al. "
      "hardness); docs/PARAMETERS.md, data/README.md",
      1,
      "normal contact stiffness per ski segment (default 7e3: ~6 mm standing, ~85 mm under one "

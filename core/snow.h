@@ -27,7 +27,7 @@
  * first contact for 1e5 / 3e4 / 1e4 / 5e3 N/m per segment on the first (tail-first) template.
  * On the present template (a nearly flat right ski, the left 45 ms later) each ski's own peak
  * is its lower leg and equipment (about 12 kg) stopped on the contact, F ~ v sqrt(9 k m): the
- * right ski's peak was 8.1 / 7.0 / 6.0 BW for 1e4 / 7e3 / 5e3 N/m (the paper: 6.92 BW at
+ * right ski's peak was 8.2-8.5 / 7.0 / 6.0 BW for 1e4 / 7e3 / 5e3 N/m (the paper: 6.92 BW at
  * 33 ms). The default, 7e3 N/m per segment (6.3e4 N/m per ski, a third of gait2d's 2e5 N/m per
  * shod foot), is the nearest: ~6 mm deep standing, ~85 mm under one ski's 7 BW peak.
  * A force-capped (crushing) snow was tried and not adopted: without a history state it is
