@@ -32,6 +32,7 @@
 #include <string.h>
 
 #include "ocp.h"
+#include "option_json.h"
 #include "result.h"
 
 #define LO_PI 3.14159265358979323846
@@ -51,58 +52,64 @@ void lo_job_limits_default(lo_job_limits *lim)
 }
 
 #define OFF(f) offsetof(lo_job_settings, f)
-static const lo_setting_info settings[] = {
-    {"weights", "tracking", LO_SET_DOUBLE, OFF(w_tracking), 1.0, 0, 1e6, NULL, "",
-     "weight of the tracking term J1 (paper eq. 4)"},
-    {"weights", "effort", LO_SET_DOUBLE, OFF(w_effort), 10.0, 0, 1e6, NULL, "",
-     "w_mus, weight of the effort term J2 = w_mus/(16 T) sum integral a^2 dt (eq. 5)"},
-    {"weights", "acl", LO_SET_DOUBLE, OFF(w_acl), 1.0, 0, 1e6, NULL, "",
+#define ROW(g, n, t, f, d, mn, mx, ch, u, text)                                                     \
+    {                                                                                              \
+        .group = g, .name = n, .type = t, .offset = f, .def = d, .min = mn, .max = mx,        \
+        .choices = ch, .unit = u, .doc = text                                                      \
+    }
+static const lo_option settings[] = {
+    ROW("weights", "tracking", LO_OPT_DOUBLE, OFF(w_tracking), 1.0, 0, 1e6, NULL, "",
+     "weight of the tracking term J1 (paper eq. 4)"),
+    ROW("weights", "effort", LO_OPT_DOUBLE, OFF(w_effort), 10.0, 0, 1e6, NULL, "",
+     "w_mus, weight of the effort term J2 = w_mus/(16 T) sum integral a^2 dt (eq. 5)"),
+    ROW("weights", "acl", LO_OPT_DOUBLE, OFF(w_acl), 1.0, 0, 1e6, NULL, "",
      "w, weight of the ACL term J_acl (eq. 9); 0 in track, 1 by default in minimize_acl and "
-     "study"},
-    {"weights", "regularization", LO_SET_DOUBLE, OFF(w_reg), 1e-4, 0, 1e6, NULL, "",
+     "study"),
+    ROW("weights", "regularization", LO_OPT_DOUBLE, OFF(w_reg), 1e-4, 0, 1e6, NULL, "",
      "weight of the regularisation term of regularization_kind (not in the paper; keeps the "
-     "problem well posed where activations do not depend on excitations)"},
-    {"weights", "regularization_kind", LO_SET_ENUM, OFF(reg_kind), 0, 0, 1, "du|xdot", "",
+     "problem well posed where activations do not depend on excitations)"),
+    ROW("weights", "regularization_kind", LO_OPT_ENUM, OFF(reg_kind), 0, 0, 1, "du|xdot", "",
      "du: w/(16 (N-1)) sum of squared excitation changes between nodes; xdot: w/(82 T) integral "
-     "of the squared state derivatives (helps when the dual infeasibility stalls)"},
-    {"acl", "c", LO_SET_DOUBLE, OFF(acl_c), 1000.0, 1.0, 1e6, NULL, "N",
-     "normalising force c of eq. 10"},
-    {"acl", "window_s", LO_SET_DOUBLE, OFF(acl_window_s), 0.05, 1e-3, 1.0, NULL, "s",
-     "length Delta t of the ACL window after touchdown (eq. 10)"},
-    {"acl", "form", LO_SET_ENUM, OFF(acl_form), 0, 0, 1, "mean|integral", "",
+     "of the squared state derivatives (helps when the dual infeasibility stalls)"),
+    ROW("acl", "c", LO_OPT_DOUBLE, OFF(acl_c), 1000.0, 1.0, 1e6, NULL, "N",
+     "normalising force c of eq. 10"),
+    ROW("acl", "window_s", LO_OPT_DOUBLE, OFF(acl_window_s), 0.05, 1e-3, 1.0, NULL, "s",
+     "length Delta t of the ACL window after touchdown (eq. 10)"),
+    ROW("acl", "form", LO_OPT_ENUM, OFF(acl_form), 0, 0, 1, "mean|integral", "",
      "mean: J_acl is eq. 10's integral divided by window_s, a mean over time like J1 and J2 "
      "(the reading under which c = 1000 N makes the terms of the same order, as the paper says); "
      "integral: eq. 10 as printed (20x smaller at window_s = 0.05, so its w = 1 is mean's "
-     "w = 0.05)"},
-    {"acl", "touchdown_s", LO_SET_DOUBLE, OFF(touchdown_s), 0.0, -10.0, 10.0, NULL, "s",
-     "time of initial ground contact t_c in the data's time (the data put it at 0)"},
-    {"constraints", "initial_hip", LO_SET_BOOL, OFF(initial_hip), 1, 0, 1, NULL, "",
-     "eq. 3c: the hip (trunk_tx, trunk_ty) at the first node equals the data"},
-    {"constraints", "initial_ski", LO_SET_BOOL, OFF(initial_ski), 1, 0, 1, NULL, "",
+     "w = 0.05)"),
+    ROW("acl", "touchdown_s", LO_OPT_DOUBLE, OFF(touchdown_s), 0.0, -10.0, 10.0, NULL, "s",
+     "time of initial ground contact t_c in the data's time (the data put it at 0)"),
+    ROW("constraints", "initial_hip", LO_OPT_BOOL, OFF(initial_hip), 1, 0, 1, NULL, "",
+     "eq. 3c: the hip (trunk_tx, trunk_ty) at the first node equals the data"),
+    ROW("constraints", "initial_ski", LO_OPT_BOOL, OFF(initial_ski), 1, 0, 1, NULL, "",
      "the ski joints are straight and at rest in bending (angles and rates 0) at the first "
      "node: the skis are unloaded in flight; without it the optimiser can start from folded, "
-     "whipping skis"},
-    {"grid", "t0", LO_SET_DOUBLE, OFF(t0), -0.1, -10.0, 10.0, NULL, "s", "first node time"},
-    {"grid", "t1", LO_SET_DOUBLE, OFF(t1), 0.27, -10.0, 10.0, NULL, "s", "last node time"},
-    {"grid", "nodes", LO_SET_INT, OFF(nodes), 60, 3, LO_OCP_MAX_NODES, NULL, "",
-     "number of collocation nodes (the daemon's limit applies)"},
-    {"grid", "scheme", LO_SET_ENUM, OFF(scheme), 0, 0, 1, "backward_euler|midpoint", "",
-     "collocation scheme"},
-    {"grid", "touchdown_refine", LO_SET_DOUBLE, OFF(touchdown_refine), 4.0, 1.0, 100.0, NULL, "",
+     "whipping skis"),
+    ROW("grid", "t0", LO_OPT_DOUBLE, OFF(t0), -0.1, -10.0, 10.0, NULL, "s", "first node time"),
+    ROW("grid", "t1", LO_OPT_DOUBLE, OFF(t1), 0.27, -10.0, 10.0, NULL, "s", "last node time"),
+    ROW("grid", "nodes", LO_OPT_INT, OFF(nodes), 60, 3, LO_OCP_MAX_NODES, NULL, "",
+     "number of collocation nodes (the daemon's limit applies)"),
+    ROW("grid", "scheme", LO_OPT_ENUM, OFF(scheme), 0, 0, 1, "backward_euler|midpoint", "",
+     "collocation scheme"),
+    ROW("grid", "touchdown_refine", LO_OPT_DOUBLE, OFF(touchdown_refine), 4.0, 1.0, 100.0, NULL, "",
      "node density factor in [t_c - 0.01 s, t_c + max(window, 0.1 s)] relative to the rest "
      "(1: uniform grid; the default 4 gives 3 ms steps through the impact and 12 ms outside on "
      "60 nodes, so that the skis' contact (period ~34 ms per segment) is resolved: `landopt "
-     "study` checks it against twice the nodes)"},
-    {"guess", "activation", LO_SET_DOUBLE, OFF(guess_activation), 0.05, 0.0, 1.0, NULL, "",
-     "activations and excitations of the initial guess from the data (no warm start)"},
-    {"guess", "smoothing_s", LO_SET_DOUBLE, OFF(guess_smoothing_s), 0.01, 0.0, 0.1, NULL, "s",
+     "study` checks it against twice the nodes)"),
+    ROW("guess", "activation", LO_OPT_DOUBLE, OFF(guess_activation), 0.05, 0.0, 1.0, NULL, "",
+     "activations and excitations of the initial guess from the data (no warm start)"),
+    ROW("guess", "smoothing_s", LO_OPT_DOUBLE, OFF(guess_smoothing_s), 0.01, 0.0, 0.1, NULL, "s",
      "width of the Gaussian kernel smoothing the data for the guess's q and qdot (local linear "
-     "regression); 0: the interpolating spline and its derivative"},
+     "regression); 0: the interpolating spline and its derivative"),
 };
+#undef ROW
 #undef OFF
 static const int nsettings = (int)(sizeof settings / sizeof settings[0]);
 
-const lo_setting_info *lo_job_setting_table(int *count)
+const lo_option *lo_job_setting_table(int *count)
 {
     if (count) *count = nsettings;
     return settings;
@@ -169,20 +176,20 @@ static int job_id_ok(const char *s)
     return 1;
 }
 
-double lo_job_setting_default(const lo_setting_info *si, int process)
+double lo_job_setting_default(const lo_option *si, int process)
 {
     if (process == LO_PROC_TRACK && si->offset == offsetof(lo_job_settings, w_acl)) return 0.0;
     return si->def;
 }
 
-double lo_job_setting_max(const lo_setting_info *si, const lo_job_limits *lim)
+double lo_job_setting_max(const lo_option *si, const lo_job_limits *lim)
 {
     if (si->offset == offsetof(lo_job_settings, nodes) && lim->max_nodes < si->max)
         return lim->max_nodes;
     return si->max;
 }
 
-double lo_job_solver_max(const lo_solver_option_info *oi, const lo_job_limits *lim)
+double lo_job_solver_max(const lo_option *oi, const lo_job_limits *lim)
 {
     if (oi->offset == offsetof(lo_solver_options, max_iter) && lim->max_iter < oi->max)
         return lim->max_iter;
@@ -210,52 +217,13 @@ static int parse_group(const json_t *inputs, const char *group, lo_job_settings 
     int rc = unknown_member(obj, names, n, ptr(p, group, NULL, NULL), group, err);
     if (rc) return rc;
     for (int k = 0; k < nsettings; k++) {
-        const lo_setting_info *si = &settings[k];
+        const lo_option *si = &settings[k];
         if (strcmp(si->group, group)) continue;
         const json_t *v = json_object_get(obj, si->name);
         if (!v) continue;
-        ptr(p, group, si->name, NULL);
-        char *field = (char *)s + si->offset;
-        double mx = lo_job_setting_max(si, lim);
-        switch (si->type) {
-        case LO_SET_BOOL:
-            if (!json_is_boolean(v))
-                return lo_error_set(err, LO_EINVAL, p, "'%s' must be true or false (%s)", si->name,
-                                    si->doc);
-            *(int *)field = json_is_true(v);
-            break;
-        case LO_SET_ENUM: {
-            const char *str = json_string_value(v);
-            int idx = str ? lo_choice_index(si->choices, str) : -1;
-            if (idx < 0)
-                return lo_error_set(err, LO_EINVAL, p, "'%s' must be one of %s", si->name,
-                                    si->choices);
-            *(int *)field = idx;
-            break;
-        }
-        case LO_SET_INT:
-            if (!json_is_integer(v))
-                return lo_error_set(err, LO_EINVAL, p, "'%s' must be an integer in %g..%g (%s)",
-                                    si->name, si->min, mx, si->doc);
-            if (json_integer_value(v) < si->min || json_integer_value(v) > mx)
-                return lo_error_set(
-                    err, json_integer_value(v) > mx && mx < si->max ? LO_ELIMIT : LO_EINVAL, p,
-                    "'%s' = %lld is out of range: allowed %g..%g (%s)", si->name,
-                    (long long)json_integer_value(v), si->min, mx, si->doc);
-            *(int *)field = (int)json_integer_value(v);
-            break;
-        default: {
-            if (!json_is_number(v))
-                return lo_error_set(err, LO_EINVAL, p, "'%s' must be a number in %g..%g %s (%s)",
-                                    si->name, si->min, mx, si->unit, si->doc);
-            double d = json_number_value(v);
-            if (!(d >= si->min && d <= mx))
-                return lo_error_set(err, LO_EINVAL, p,
-                                    "'%s' = %g is out of range: allowed %g..%g %s (%s)", si->name,
-                                    d, si->min, mx, si->unit, si->doc);
-            *(double *)field = d;
-        }
-        }
+        if ((rc = lo_option_set_json(si, s, v, lo_job_setting_max(si, lim),
+                                     ptr(p, group, si->name, NULL), err)))
+            return rc;
     }
     return 0;
 }
@@ -273,7 +241,7 @@ static int parse_solver(const json_t *inputs, lo_solver_options *o, const lo_job
         return lo_error_set(err, LO_EINVAL, ptr(p, "solver", NULL, NULL),
                             "'solver' must be an object of IPOPT options");
     int n;
-    const lo_solver_option_info *tab = lo_solver_option_table(&n);
+    const lo_option *tab = lo_solver_option_table(&n);
     const char *names[64];
     int nn = 0;
     for (int k = 0; k < n && nn < 64; k++)
@@ -281,37 +249,12 @@ static int parse_solver(const json_t *inputs, lo_solver_options *o, const lo_job
     int rc = unknown_member(obj, names, nn, ptr(p, "solver", NULL, NULL), "solver", err);
     if (rc) return rc;
     for (int k = 0; k < n; k++) {
-        const lo_solver_option_info *oi = &tab[k];
+        const lo_option *oi = &tab[k];
         const json_t *v = json_object_get(obj, oi->name);
         if (!v) continue;
-        ptr(p, "solver", oi->name, NULL);
-        char *field = (char *)o + oi->offset;
-        double mx = lo_job_solver_max(oi, lim);
-        int limited = mx < oi->max;
-        if (oi->type == LO_OPT_STRING) {
-            const char *s = json_string_value(v);
-            if (!s || lo_choice_index(oi->choices, s) < 0)
-                return lo_error_set(err, LO_EINVAL, p, "'%s' must be one of %s", oi->name,
-                                    oi->choices);
-            snprintf(field, LO_SOLVER_STR_MAX, "%s", s);
-        } else if (oi->type == LO_OPT_INT) {
-            if (!json_is_integer(v) || json_integer_value(v) < oi->min ||
-                json_integer_value(v) > mx)
-                return lo_error_set(
-                    err,
-                    json_is_integer(v) && limited && json_integer_value(v) > mx ? LO_ELIMIT
-                                                                                : LO_EINVAL,
-                    p, "'%s' must be an integer in %g..%g (%s)", oi->name, oi->min, mx, oi->doc);
-            *(int *)field = (int)json_integer_value(v);
-        } else {
-            double d = json_is_number(v) ? json_number_value(v) : NAN;
-            if (!(d >= oi->min && d <= mx))
-                return lo_error_set(err,
-                                    json_is_number(v) && limited && d > mx ? LO_ELIMIT : LO_EINVAL,
-                                    p, "'%s' must be a number in %g..%g %s (%s)", oi->name, oi->min,
-                                    mx, oi->unit ? oi->unit : "", oi->doc);
-            *(double *)field = d;
-        }
+        if ((rc = lo_option_set_json(oi, o, v, lo_job_solver_max(oi, lim),
+                                     ptr(p, "solver", oi->name, NULL), err)))
+            return rc;
     }
     lo_error e2;
     if (lo_solver_options_validate(o, &e2)) {
@@ -556,14 +499,8 @@ static int parse_inputs(lo_job *job, const json_t *in, const lo_job_limits *lim,
     int selftest = proc == LO_PROC_SELFTEST, track = proc == LO_PROC_TRACK;
     int sweep = proc == LO_PROC_SWEEP, study = proc == LO_PROC_STUDY;
     /* defaults from the table */
-    for (int k = 0; k < nsettings; k++) {
-        char *field = (char *)&job->s + settings[k].offset;
-        double def = lo_job_setting_default(&settings[k], proc);
-        if (settings[k].type == LO_SET_DOUBLE)
-            *(double *)field = def;
-        else
-            *(int *)field = (int)def;
-    }
+    lo_option_defaults(settings, nsettings, &job->s);
+    job->s.w_acl = lo_job_setting_default(lo_option_find(settings, nsettings, "weights", "acl"), proc);
     if (job->s.nodes > lim->max_nodes) job->s.nodes = lim->max_nodes;
 
     if (selftest) {

@@ -92,26 +92,14 @@ struct lo_job {
     json_t *options;     /* the job's inputs without bulky data, for provenance (new) */
 };
 
-/* One row of the settings table: drives parsing, range checks and the process descriptions. */
-typedef struct lo_setting_info {
-    const char *group; /* member of "inputs": "weights", "acl", "constraints", "grid" */
-    const char *name;  /* member of the group */
-    int type;          /* enum lo_setting_type */
-    size_t offset;     /* offsetof(lo_job_settings, field) */
-    double def, min, max;
-    const char *choices; /* LO_SET_ENUM: allowed strings separated by '|', stored as index */
-    const char *unit;
-    const char *doc;
-} lo_setting_info;
-
 /* The table (static) and its length. */
-const lo_setting_info *lo_job_setting_table(int *count);
+const lo_option *lo_job_setting_table(int *count);
 /* A setting's default in a process (weights.acl is 0 in track, the table's default elsewhere). */
-double lo_job_setting_default(const lo_setting_info *si, int process);
+double lo_job_setting_default(const lo_option *si, int process);
 /* A setting's effective maximum under the caller's limits (grid.nodes <= lim->max_nodes). */
-double lo_job_setting_max(const lo_setting_info *si, const lo_job_limits *lim);
+double lo_job_setting_max(const lo_option *si, const lo_job_limits *lim);
 /* A solver option's effective maximum under the caller's limits (max_iter, max_wall_s). */
-double lo_job_solver_max(const lo_solver_option_info *oi, const lo_job_limits *lim);
+double lo_job_solver_max(const lo_option *oi, const lo_job_limits *lim);
 
 /* The default sigma of coordinate i in its unit (rad or m), 0 if not tracked by default. */
 double lo_job_default_sigma(int i);

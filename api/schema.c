@@ -3,7 +3,8 @@
  * lo_process_describe_json_lim): its summary from the catalogue (process.c) and the JSON Schema
  * of its inputs, generated from the tables that drive parsing, so it cannot disagree with what
  * job.c accepts: the settings table of job.c (lo_job_setting_table, each process's defaults from
- * lo_job_setting_default) and the solver options table of core/ipopt_adapter.c, with the maxima
+ * lo_job_setting_default) and the solver options table of core/solver_options.c, each row
+ * through the one row-to-schema function (lo_option_schema_json, option_json.c), with the maxima
  * the caller's limits impose (lo_job_setting_max, lo_job_solver_max: the daemon advertises the
  * limits it enforces). What is not a table row (tracking data, sigma, warm start, initial
  * posture, sweep weights) is described here by hand, in the words of api/FORMATS.md.
@@ -15,47 +16,10 @@
 #include "job.h"
 #include "lo_option.h"
 #include "model.h"
+#include "option_json.h"
 #include "process.h"
 
 #define LO_PI 3.14159265358979323846
-
-/* The choices of a table row (lo_option.h) as a JSON array of strings. */
-static json_t *choices_json(const char *choices)
-{
-    json_t *e = json_array();
-    size_t len;
-    const char *c;
-    for (int k = 0; (c = lo_choice_at(choices, k, &len)); k++)
-        json_array_append_new(e, json_stringn(c, len));
-    return e;
-}
-
-static json_t *setting_schema(const lo_setting_info *si, double def, const lo_job_limits *lim)
-{
-    json_t *s = json_object();
-    switch (si->type) {
-    case LO_SET_BOOL:
-        json_object_set_new(s, "type", json_string("boolean"));
-        json_object_set_new(s, "default", json_boolean(def != 0));
-        break;
-    case LO_SET_ENUM: {
-        json_object_set_new(s, "type", json_string("string"));
-        json_t *e = choices_json(si->choices);
-        json_object_set_new(s, "default", json_incref(json_array_get(e, (size_t)def)));
-        json_object_set_new(s, "enum", e);
-        break;
-    }
-    default:
-        json_object_set_new(s, "type", json_string(si->type == LO_SET_INT ? "integer" : "number"));
-        json_object_set_new(
-            s, "default", si->type == LO_SET_INT ? json_integer((json_int_t)def) : json_real(def));
-        json_object_set_new(s, "minimum", json_real(si->min));
-        json_object_set_new(s, "maximum", json_real(lo_job_setting_max(si, lim)));
-    }
-    json_object_set_new(s, "description", json_string(si->doc));
-    if (si->unit && *si->unit) json_object_set_new(s, "x-unit", json_string(si->unit));
-    return s;
-}
 
 static json_t *object_input(const char *title, const char *description, json_t *properties)
 {
@@ -138,14 +102,15 @@ json_t *lo_process_describe_json_lim(const char *process_id, const lo_job_limits
             "the start of the solve when there is no warm start: q and qdot from the smoothed "
             "data, these activations, fibre lengths of static equilibrium"};
         int nsettings;
-        const lo_setting_info *settings = lo_job_setting_table(&nsettings);
+        const lo_option *settings = lo_job_setting_table(&nsettings);
         for (int g = 0; g < 5; g++) {
             json_t *props = json_object();
             for (int k = 0; k < nsettings; k++) {
                 if (strcmp(settings[k].group, groups[g])) continue;
-                json_object_set_new(
-                    props, settings[k].name,
-                    setting_schema(&settings[k], lo_job_setting_default(&settings[k], id), &lim));
+                json_object_set_new(props, settings[k].name,
+                                    lo_option_schema_json(&settings[k],
+                                                          lo_job_setting_default(&settings[k], id),
+                                                          lo_job_setting_max(&settings[k], &lim)));
             }
             if (g == 2)
                 json_object_set_new(
@@ -174,26 +139,12 @@ json_t *lo_process_describe_json_lim(const char *process_id, const lo_job_limits
                           "required", "weights", "minOccurs", 1));
     }
     int n;
-    const lo_solver_option_info *tab = lo_solver_option_table(&n);
+    const lo_option *tab = lo_solver_option_table(&n);
     json_t *sp = json_object();
-    for (int k = 0; k < n; k++) {
-        const lo_solver_option_info *oi = &tab[k];
-        json_t *s;
-        if (oi->type == LO_OPT_STRING) {
-            s = json_pack("{s:s,s:s}", "type", "string", "default", oi->str_def);
-            json_object_set_new(s, "enum", choices_json(oi->choices));
-        } else {
-            double mx = lo_job_solver_max(oi, &lim);
-            s = json_pack("{s:s,s:o,s:f,s:f}", "type",
-                          oi->type == LO_OPT_INT ? "integer" : "number", "default",
-                          oi->type == LO_OPT_INT ? json_integer((json_int_t)oi->def)
-                                                 : json_real(oi->def),
-                          "minimum", oi->min, "maximum", mx);
-        }
-        if (oi->doc) json_object_set_new(s, "description", json_string(oi->doc));
-        if (oi->unit && *oi->unit) json_object_set_new(s, "x-unit", json_string(oi->unit));
-        json_object_set_new(sp, oi->name, s);
-    }
+    for (int k = 0; k < n; k++)
+        json_object_set_new(sp, tab[k].name,
+                            lo_option_schema_json(&tab[k], tab[k].def,
+                                                  lo_job_solver_max(&tab[k], &lim)));
     json_object_set_new(
         in, "solver",
         object_input("Solver options", "IPOPT options (the daemon's limits apply)", sp));

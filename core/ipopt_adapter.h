@@ -23,6 +23,7 @@
 #include <stddef.h>
 
 #include "lo_error.h"
+#include "lo_option.h"
 #include "ocp.h"
 
 #define LO_SOLVER_STR_MAX 32
@@ -72,20 +73,9 @@ void lo_solver_options_default(lo_solver_options *o);
  * "/<field name>" (the caller prefixes its own path). */
 int lo_solver_options_validate(const lo_solver_options *o, lo_error *err);
 
-/* The options table: one row per field, for parsing, validation and documentation. */
-enum lo_option_type { LO_OPT_DOUBLE, LO_OPT_INT, LO_OPT_STRING };
-typedef struct lo_solver_option_info {
-    const char *name;     /* field name = JSON member name */
-    int type;             /* enum lo_option_type */
-    size_t offset;        /* offsetof(lo_solver_options, field) */
-    double def, min, max; /* numeric default and limits (unused for strings) */
-    const char *str_def;  /* string default */
-    const char *choices;  /* strings: allowed values separated by '|' */
-    const char *unit;
-    const char *doc;
-} lo_solver_option_info;
-/* The table (static) and its length. */
-const lo_solver_option_info *lo_solver_option_table(int *count);
+/* The options table (core/solver_options.c): one lo_option row per field (lo_option.h), for
+ * parsing, validation and documentation; static, *count rows. */
+const lo_option *lo_solver_option_table(int *count);
 
 /* Initial guess: per-node x[n * nx], u[n * nu] (required), and for warm starts optionally the
  * multipliers of a previous solve of a problem with the same shape (lambda[ncon], zl[nvar],

@@ -15,21 +15,17 @@
 
 #include "ipopt_adapter.h"
 
-#define OPT_D(field, def, mn, mx, unit, doc)                                                       \
+#define OPT_(field, t, sz, d, sd, mn, mx, ch, u, text)                                            \
     {                                                                                              \
-#field, LO_OPT_DOUBLE, offsetof(lo_solver_options, field), def, mn, mx, NULL, NULL, unit,  \
-            doc                                                                                    \
+        .name = #field, .type = t, .offset = offsetof(lo_solver_options, field), .size = sz,       \
+        .def = d, .def_str = sd, .min = mn, .max = mx, .choices = ch, .unit = u, .doc = text       \
     }
-#define OPT_I(field, def, mn, mx, unit, doc)                                                       \
-    {                                                                                              \
-#field, LO_OPT_INT, offsetof(lo_solver_options, field), def, mn, mx, NULL, NULL, unit, doc \
-    }
+#define OPT_D(field, def, mn, mx, unit, doc) OPT_(field, LO_OPT_DOUBLE, 0, def, NULL, mn, mx, NULL, unit, doc)
+#define OPT_I(field, def, mn, mx, unit, doc) OPT_(field, LO_OPT_INT, 0, def, NULL, mn, mx, NULL, unit, doc)
 #define OPT_S(field, def, choices, doc)                                                            \
-    {                                                                                              \
-#field, LO_OPT_STRING, offsetof(lo_solver_options, field), 0, 0, 0, def, choices, "", doc  \
-    }
+    OPT_(field, LO_OPT_STR, LO_SOLVER_STR_MAX, 0, def, 0, 0, choices, "", doc)
 
-static const lo_solver_option_info option_table[] = {
+static const lo_option option_table[] = {
     OPT_D(tol, 1e-4, 1e-12, 1.0, "", "IPOPT tol: convergence tolerance on the scaled NLP error"),
     OPT_D(acceptable_tol, 1e-6, 1e-12, 1e3, "",
           "IPOPT acceptable_tol: a solve that stays at this level for acceptable_iter iterations "
@@ -108,7 +104,7 @@ static const lo_solver_option_info option_table[] = {
     OPT_S(linear_solver, "mumps", "mumps", "IPOPT linear_solver"),
 };
 
-const lo_solver_option_info *lo_solver_option_table(int *count)
+const lo_option *lo_solver_option_table(int *count)
 {
     if (count) *count = (int)(sizeof option_table / sizeof option_table[0]);
     return option_table;
@@ -117,58 +113,19 @@ const lo_solver_option_info *lo_solver_option_table(int *count)
 void lo_solver_options_default(lo_solver_options *o)
 {
     memset(o, 0, sizeof *o);
-    int n;
-    const lo_solver_option_info *t = lo_solver_option_table(&n);
-    for (int k = 0; k < n; k++) {
-        char *p = (char *)o + t[k].offset;
-        if (t[k].type == LO_OPT_DOUBLE)
-            *(double *)p = t[k].def;
-        else if (t[k].type == LO_OPT_INT)
-            *(int *)p = (int)t[k].def;
-        else
-            snprintf(p, LO_SOLVER_STR_MAX, "%s", t[k].str_def);
-    }
-}
-
-static int choice_ok(const char *choices, const char *s)
-{
-    size_t len = strlen(s);
-    const char *c = choices;
-    while (*c) {
-        const char *e = strchr(c, '|');
-        size_t cl = e ? (size_t)(e - c) : strlen(c);
-        if (cl == len && strncmp(c, s, len) == 0) return 1;
-        if (!e) break;
-        c = e + 1;
-    }
-    return 0;
+    lo_option_defaults(option_table, (int)(sizeof option_table / sizeof option_table[0]), o);
 }
 
 int lo_solver_options_validate(const lo_solver_options *o, lo_error *err)
 {
     if (!o) return lo_error_set(err, LO_EINVAL, "", "no solver options");
     int n;
-    const lo_solver_option_info *t = lo_solver_option_table(&n);
+    const lo_option *t = lo_solver_option_table(&n);
     for (int k = 0; k < n; k++) {
-        const char *p = (const char *)o + t[k].offset;
         char ptr[64];
         snprintf(ptr, sizeof ptr, "/%s", t[k].name);
-        if (t[k].type == LO_OPT_DOUBLE) {
-            double v = *(const double *)p;
-            if (!(v >= t[k].min && v <= t[k].max))
-                return lo_error_set(err, LO_EINVAL, ptr, "%s must be in [%g, %g], not %g",
-                                    t[k].name, t[k].min, t[k].max, v);
-        } else if (t[k].type == LO_OPT_INT) {
-            int v = *(const int *)p;
-            if (v < t[k].min || v > t[k].max)
-                return lo_error_set(err, LO_EINVAL, ptr,
-                                    "%s must be an integer in [%g, %g], not %d", t[k].name,
-                                    t[k].min, t[k].max, v);
-        } else {
-            if (memchr(p, '\0', LO_SOLVER_STR_MAX) == NULL || !choice_ok(t[k].choices, p))
-                return lo_error_set(err, LO_EINVAL, ptr, "%s must be one of %s", t[k].name,
-                                    t[k].choices);
-        }
+        int rc = lo_option_check(&t[k], o, t[k].max, ptr, err);
+        if (rc) return rc;
     }
     return 0;
 }

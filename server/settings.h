@@ -71,19 +71,8 @@ typedef struct lo_settings {
     double progress_event_s;               /* progress events per job at most every [s] */
 } lo_settings;
 
-typedef struct lo_setting_def {
-    const char *name;
-    lo_setting_type type;
-    size_t offset;   /* into lo_settings */
-    size_t size;     /* string capacity (LO_SET_STR) */
-    const char *def; /* default, as text */
-    double min, max; /* numeric range (inclusive) */
-    const char *unit;
-    const char *doc;
-} lo_setting_def;
-
-/* The table (static, NULL-name terminated) and its length. */
-const lo_setting_def *lo_settings_table(size_t *count);
+/* The table (static: one lo_option row per field of lo_settings) and its length. */
+const lo_option *lo_settings_table(size_t *count);
 
 /* Fills s with the table's defaults. */
 void lo_settings_defaults(lo_settings *s);

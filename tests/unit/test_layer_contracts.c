@@ -1,7 +1,7 @@
 /*
  * test_layer_contracts.c: the contracts between the layers that issue 17 found broken
  * (ARCHITECTURE.md, "Layers"). Each case failed before its fix:
- *   - one enum lo_setting_type for the job settings (api/job.h) and the daemon settings
+ *   - one enum lo_option_type for the job settings (api/job.h) and the daemon settings
  *     (server/settings.h): this file includes both, which did not compile while each header
  *     declared its own enum with other values;
  *   - one source of the hard limits: the daemon's settings defaults are lo_job_limits_default,
@@ -32,19 +32,19 @@
 
 static char tmpdir[512];
 
-static const lo_setting_info *job_row(const char *name)
+static const lo_option *job_row(const char *name)
 {
     int n = 0;
-    const lo_setting_info *t = lo_job_setting_table(&n);
+    const lo_option *t = lo_job_setting_table(&n);
     for (int k = 0; k < n; k++)
         if (!strcmp(t[k].name, name)) return &t[k];
     return NULL;
 }
 
-static const lo_setting_def *daemon_row(const char *name)
+static const lo_option *daemon_row(const char *name)
 {
     size_t n = 0;
-    const lo_setting_def *t = lo_settings_table(&n);
+    const lo_option *t = lo_settings_table(&n);
     for (size_t k = 0; k < n; k++)
         if (!strcmp(t[k].name, name)) return &t[k];
     return NULL;
@@ -52,14 +52,14 @@ static const lo_setting_def *daemon_row(const char *name)
 
 static void one_setting_type_for_both_tables(void)
 {
-    const lo_setting_info *nodes = job_row("nodes"), *c = job_row("c");
-    const lo_setting_def *max_nodes = daemon_row("max_nodes"), *wall = daemon_row("max_wall_s");
+    const lo_option *nodes = job_row("nodes"), *c = job_row("c");
+    const lo_option *max_nodes = daemon_row("max_nodes"), *wall = daemon_row("max_wall_s");
     ASSERT_TRUE(nodes && c && max_nodes && wall);
     /* the same enumerator means the same type in both tables */
-    EXPECT_INT_EQ(nodes->type, LO_SET_INT);
-    EXPECT_INT_EQ((int)max_nodes->type, LO_SET_INT);
-    EXPECT_INT_EQ(c->type, LO_SET_DOUBLE);
-    EXPECT_INT_EQ((int)wall->type, LO_SET_DOUBLE);
+    EXPECT_INT_EQ(nodes->type, LO_OPT_INT);
+    EXPECT_INT_EQ((int)max_nodes->type, LO_OPT_INT);
+    EXPECT_INT_EQ(c->type, LO_OPT_DOUBLE);
+    EXPECT_INT_EQ((int)wall->type, LO_OPT_DOUBLE);
     EXPECT_INT_EQ(nodes->type, (int)max_nodes->type);
 }
 

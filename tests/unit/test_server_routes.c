@@ -558,7 +558,7 @@ static void test_settings_table(void)
     EXPECT_INT_EQ(lo_settings_load(&s, 3, argv, &help, &err), LO_EINVAL);
     EXPECT_TRUE(strstr(err.text, ":1:") != NULL);
     size_t n = 0;
-    const lo_setting_def *t = lo_settings_table(&n);
+    const lo_option *t = lo_settings_table(&n);
     EXPECT_TRUE(n >= 25);
     for (size_t i = 0; i < n; i++)
         EXPECT_TRUE(t[i].doc && strlen(t[i].doc) > 8);
