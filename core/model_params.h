@@ -21,6 +21,7 @@
 
 #include "knee_params.h"
 #include "lo_error.h"
+#include "lo_option.h"
 
 #include <stddef.h>
 
@@ -91,17 +92,17 @@ typedef struct lo_boot_params {
     double damping;      /* additional linear damping [N m s/rad] */
 } lo_boot_params;
 
-/* Snow under one ski segment (Heinrich et al. 2014 idea, gait2d smoothing; docs/PARAMETERS.md section 6).
- * See snow.h for the equations. */
+/* Snow under one ski segment (Heinrich et al. 2014 idea, gait2d smoothing; docs/PARAMETERS.md
+ * section 6). See snow.h for the equations. */
 typedef struct lo_snow_params {
-    double stiffness; /* normal stiffness per segment [N/m] */
-    double damping;   /* Hunt-Crossley damping coefficient [s/m] */
+    double stiffness;     /* normal stiffness per segment [N/m] */
+    double damping;       /* Hunt-Crossley damping coefficient [s/m] */
     double damping_speed; /* speed scale at which the rate factor saturates [m/s]: the factor
                              is 1 + damping damping_speed tanh(-vy/damping_speed) */
-    double y0;        /* soft-plus smoothing of the penetration [m] */
-    double k_lin;     /* small bidirectional linear term (gait2d's "- y") [N/m] */
-    double mu;        /* Coulomb friction coefficient ski-snow [-] */
-    double v0;        /* velocity scale of the smoothed sign of sliding, tanh(vx/v0) [m/s] */
+    double y0;            /* soft-plus smoothing of the penetration [m] */
+    double k_lin;         /* small bidirectional linear term (gait2d's "- y") [N/m] */
+    double mu;            /* Coulomb friction coefficient ski-snow [-] */
+    double v0;            /* velocity scale of the smoothed sign of sliding, tanh(vx/v0) [m/s] */
 } lo_snow_params;
 
 /* Equipment carried on each foot, in the foot frame (origin at the ankle). */
@@ -173,19 +174,19 @@ double lo_model_params_total_mass(const lo_model_params *p);
 
 /* ---- The parameter table ---------------------------------------------------------------- */
 
-enum lo_param_type { LO_PARAM_DOUBLE = 0, LO_PARAM_ARRAY = 1 };
-
 #define LO_PARAM_NAME_MAX  64
 #define LO_PARAM_ARRAY_MAX 16 /* longest array entry of the table */
 
-/* One scalar or fixed-length array of lo_model_params, as seen by JSON and `describe`. */
+/* One scalar or fixed-length array of lo_model_params, as seen by JSON and `describe`: a row of
+ * the table (model_params.c, lo_option rows with their defaults) expanded per muscle. */
 typedef struct lo_param_info {
     char name[LO_PARAM_NAME_MAX]; /* dotted path: "snow.stiffness", "muscles.vasti_r.fmax" */
-    enum lo_param_type type;
-    int n;            /* 1, or the array length */
-    size_t offset;    /* byte offset of the (first) double in lo_model_params */
-    double min, max;  /* allowed range of each value (inclusive) */
-    const char *unit; /* "N/m", "rad", "-", ... */
+    const lo_option *row;         /* the table row (per-muscle rows: the field's one row) */
+    lo_option_type type;          /* LO_OPT_DOUBLE or LO_OPT_ARRAY */
+    int n;                        /* 1, or the array length */
+    size_t offset;                /* byte offset of the (first) double in lo_model_params */
+    double min, max;              /* allowed range of each value (inclusive) */
+    const char *unit;             /* "N/m", "rad", "-", ... */
     const char *provenance;
     int is_estimate; /* 1: engineering estimate [E] (docs/PARAMETERS.md section 0) */
     const char *doc;
