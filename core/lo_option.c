@@ -41,6 +41,36 @@ int lo_choice_index(const char *choices, const char *s)
     return -1;
 }
 
+const char *lo_option_number_text(double v, char *buf, size_t size)
+{
+    char t[40];
+    if (v == floor(v) && fabs(v) < 1e18) {
+        snprintf(t, sizeof t, "%.1g", v);
+        if (fabs(v) < 1e6 || strtod(t, NULL) != v) {
+            snprintf(buf, size, "%.0f", v);
+            return buf;
+        }
+    } else {
+        for (int p = 1; p <= 17; p++) {
+            snprintf(t, sizeof t, "%.*g", p, v);
+            if (strtod(t, NULL) == v) break;
+        }
+    }
+    /* "1e+06" -> "1e6", "1e-06" -> "1e-6" */
+    size_t k = 0;
+    for (const char *c = t; *c && k + 1 < size; c++) {
+        buf[k++] = *c;
+        if (*c == 'e') {
+            if (c[1] == '+') c++;
+            if (c[1] == '-') buf[k++] = *++c;
+            while (c[1] == '0' && c[2])
+                c++;
+        }
+    }
+    buf[k] = 0;
+    return buf;
+}
+
 /* "a|b|c" as "a, b, c" */
 static const char *choice_list(const char *choices, char *buf, size_t size)
 {
@@ -70,8 +100,11 @@ const char *lo_option_allowed_text(const lo_option *o, double max, char *buf, si
         else
             snprintf(buf, size, "text (< %zu bytes)", o->size);
         break;
-    default:
-        snprintf(buf, size, "%.15g..%.15g", o->min, max);
+    default: {
+        char a[40], b[40];
+        snprintf(buf, size, "%s..%s", lo_option_number_text(o->min, a, sizeof a),
+                 lo_option_number_text(max, b, sizeof b));
+    }
     }
     return buf;
 }
@@ -95,14 +128,16 @@ const char *lo_option_default_text(const lo_option *o, double def, char *buf, si
         size_t k = 0;
         buf[0] = 0;
         for (size_t i = 0; o->def_v && i < o->size && k + 1 < size; i++) {
-            int w = snprintf(buf + k, size - k, "%s%.15g", i ? ", " : "", o->def_v[i]);
+            char num[40];
+            int w = snprintf(buf + k, size - k, "%s%s", i ? ", " : "",
+                             lo_option_number_text(o->def_v[i], num, sizeof num));
             if (w < 0) break;
             k += (size_t)w;
         }
         break;
     }
     default:
-        snprintf(buf, size, "%.15g", def);
+        lo_option_number_text(def, buf, size);
     }
     return buf;
 }

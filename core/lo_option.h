@@ -105,7 +105,11 @@ void lo_option_defaults(const lo_option *t, int n, void *base);
  * are the same, case does not matter. NULL when there is none. */
 const lo_option *lo_option_find(const lo_option *t, int n, const char *group, const char *name);
 
-/* A default as documents show it (%.15g numbers, true/false, the choice, the text), into buf. */
+/* A number as documents show it: the shortest text that reads back as v, integers written out
+ * below 1e6 ("8388608", "1e6", "0.0001", "1e-12"), into buf. */
+const char *lo_option_number_text(double v, char *buf, size_t size);
+/* A default as documents show it (lo_option_number_text, true/false, the choice, the text), into
+ * buf. */
 const char *lo_option_default_text(const lo_option *o, double def, char *buf, size_t size);
 /* What the row allows, as documents show it ("0..1e6", "du, xdot", "true, false", "text"). */
 const char *lo_option_allowed_text(const lo_option *o, double max, char *buf, size_t size);
