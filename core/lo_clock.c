@@ -4,6 +4,7 @@
 #define _POSIX_C_SOURCE 200809L
 #include "lo_clock.h"
 
+#include <math.h>
 #include <time.h>
 
 static double seconds(clockid_t id)
@@ -21,4 +22,18 @@ double lo_mono(void)
 double lo_now(void)
 {
     return seconds(CLOCK_REALTIME);
+}
+
+struct timespec lo_clock_deadline(clockid_t clock, double after_s)
+{
+    struct timespec ts;
+    clock_gettime(clock, &ts);
+    double whole = floor(after_s);
+    ts.tv_sec += (time_t)whole;
+    ts.tv_nsec += (long)((after_s - whole) * 1e9);
+    if (ts.tv_nsec >= 1000000000L) {
+        ts.tv_sec++;
+        ts.tv_nsec -= 1000000000L;
+    }
+    return ts;
 }

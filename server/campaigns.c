@@ -17,6 +17,7 @@
 #include <time.h>
 
 #include "jobdoc.h"
+#include "lo_clock.h"
 #include "log.h"
 
 #define LO_CAMPAIGN_TICK_S   0.5 /* coordinator poll period [s] */
@@ -24,7 +25,7 @@
 #define LO_CAMPAIGN_STORE_S  1.0 /* campaign progress to the store at most every [s] */
 #define LO_CAMPAIGN_IDEM_FMT "campaign:%s:%d"
 
-typedef struct lo_crun {
+typedef struct crun {
     char id[LO_JOB_ID_MAX];
     char owner[LO_OWNER_MAX];
     lo_campaign *c; /* owned */
@@ -39,8 +40,8 @@ typedef struct lo_crun {
     int nfinal, nconv;
     int cancelling; /* written under cs->mu by the routes */
     double last_store;
-    struct lo_crun *next;
-} lo_crun;
+    struct crun *next;
+} crun;
 
 struct lo_campaigns {
     lo_server *srv;
@@ -49,17 +50,10 @@ struct lo_campaigns {
     pthread_mutex_t mu;
     pthread_cond_t cv;
     int stop, kicked;
-    lo_crun *runs;
+    crun *runs;
 };
 
-static double lo_mono_s(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
-
-static void lo_crun_destroy(const lo_engine *e, lo_crun *r)
+static void crun_destroy(const lo_engine *e, crun *r)
 {
     if (!r) return;
     if (r->c) e->campaign_destroy(r->c);
@@ -72,10 +66,9 @@ static void lo_crun_destroy(const lo_engine *e, lo_crun *r)
     free(r);
 }
 
-static lo_crun *lo_crun_create(const lo_engine *e, const char *id, const char *owner,
-                               lo_campaign *c)
+static crun *crun_create(const lo_engine *e, const char *id, const char *owner, lo_campaign *c)
 {
-    lo_crun *r = calloc(1, sizeof *r);
+    crun *r = calloc(1, sizeof *r);
     if (!r) return NULL;
     snprintf(r->id, sizeof r->id, "%s", id);
     snprintf(r->owner, sizeof r->owner, "%s", owner);
@@ -92,13 +85,13 @@ static lo_crun *lo_crun_create(const lo_engine *e, const char *id, const char *o
         json_array_append_new(r->sums, json_null());
     if (!r->job || !r->seen || !r->seen_progress || !r->final || !r->cancel_sent || !r->sums) {
         r->c = NULL; /* the caller still owns c */
-        lo_crun_destroy(e, r);
+        crun_destroy(e, r);
         return NULL;
     }
     return r;
 }
 
-static void lo_publish_status(lo_server *srv, const char *id)
+static void publish_status(lo_server *srv, const char *id)
 {
     if (!srv->events) return;
     lo_job_row row;
@@ -110,7 +103,7 @@ static void lo_publish_status(lo_server *srv, const char *id)
     free(t);
 }
 
-static void lo_kick_executor(lo_server *srv)
+static void kick_executor(lo_server *srv)
 {
     if (srv->executor)
         lo_executor_kick(srv->executor);
@@ -118,7 +111,7 @@ static void lo_kick_executor(lo_server *srv)
         lo_pool_kick(srv->pool);
 }
 
-static void lo_add_run(lo_campaigns *cs, lo_crun *r)
+static void add_run(lo_campaigns *cs, crun *r)
 {
     pthread_mutex_lock(&cs->mu);
     r->next = cs->runs;
@@ -129,7 +122,7 @@ static void lo_add_run(lo_campaigns *cs, lo_crun *r)
 }
 
 /* The summary of sample i when it could not even be created. */
-static void lo_sample_failed(lo_campaigns *cs, lo_crun *r, int i, const char *why)
+static void sample_failed(lo_campaigns *cs, crun *r, int i, const char *why)
 {
     json_t *s = cs->srv->engine->campaign_sample_summary(r->c, i, NULL, "failed", why, NULL);
     json_array_set_new(r->sums, (size_t)i, s ? s : json_null());
@@ -139,7 +132,7 @@ static void lo_sample_failed(lo_campaigns *cs, lo_crun *r, int i, const char *wh
 }
 
 /* Creates (or, after a restart, finds again) up to LO_CAMPAIGN_BATCH samples. */
-static void lo_create_samples(lo_campaigns *cs, lo_crun *r)
+static void create_samples(lo_campaigns *cs, crun *r)
 {
     lo_server *srv = cs->srv;
     int made = 0;
@@ -149,7 +142,7 @@ static void lo_create_samples(lo_campaigns *cs, lo_crun *r)
         lo_error_clear(&err);
         json_t *job = NULL;
         if (srv->engine->campaign_sample_job(r->c, i, &job, &err)) {
-            lo_sample_failed(cs, r, i, err.text);
+            sample_failed(cs, r, i, err.text);
             r->created++;
             continue;
         }
@@ -170,9 +163,9 @@ static void lo_create_samples(lo_campaigns *cs, lo_crun *r)
         free(row.inputs);
         row.inputs = NULL;
         if (rc == LO_EINVAL) { /* the key names another document: this binary samples otherwise */
-            lo_sample_failed(cs, r, i,
-                             "the stored sample job differs from the one this daemon makes "
-                             "for the same seed (a different landopt version?)");
+            sample_failed(cs, r, i,
+                          "the stored sample job differs from the one this daemon makes "
+                          "for the same seed (a different landopt version?)");
             r->created++;
             continue;
         }
@@ -185,11 +178,11 @@ static void lo_create_samples(lo_campaigns *cs, lo_crun *r)
         r->created++;
         made++;
     }
-    if (made) lo_kick_executor(srv);
+    if (made) kick_executor(srv);
 }
 
 /* One look at every unfinished sample: events for changes, summaries of finished ones, cancels. */
-static void lo_poll_samples(lo_campaigns *cs, lo_crun *r, int cancelling)
+static void poll_samples(lo_campaigns *cs, crun *r, int cancelling)
 {
     lo_server *srv = cs->srv;
     for (int i = 0; i < r->created; i++) {
@@ -198,7 +191,7 @@ static void lo_poll_samples(lo_campaigns *cs, lo_crun *r, int cancelling)
         lo_error err;
         lo_error_clear(&err);
         if (lo_store_get(srv->store, r->job[i], 0, &row, &err)) {
-            if (err.code == LO_ENOTFOUND) lo_sample_failed(cs, r, i, "the sample's job is gone");
+            if (err.code == LO_ENOTFOUND) sample_failed(cs, r, i, "the sample's job is gone");
             continue;
         }
         int p = (int)(row.progress + 0.5);
@@ -238,7 +231,7 @@ static void lo_poll_samples(lo_campaigns *cs, lo_crun *r, int cancelling)
             if (!strcmp(row.status, "accepted")) {
                 char was[LO_STATUS_MAX];
                 lo_store_dismiss(srv->store, r->job[i], was, NULL);
-                if (!strcmp(was, "accepted")) lo_publish_status(srv, r->job[i]);
+                if (!strcmp(was, "accepted")) publish_status(srv, r->job[i]);
             } else if (!strcmp(row.status, "running") && !r->cancel_sent[i]) {
                 if (srv->executor)
                     lo_executor_cancel(srv->executor, r->job[i]);
@@ -251,11 +244,11 @@ static void lo_poll_samples(lo_campaigns *cs, lo_crun *r, int cancelling)
 }
 
 /* One step of a campaign; returns 1 when it ended (stored and published). */
-static int lo_step(lo_campaigns *cs, lo_crun *r, int cancelling)
+static int campaign_step(lo_campaigns *cs, crun *r, int cancelling)
 {
     lo_server *srv = cs->srv;
-    if (!cancelling) lo_create_samples(cs, r);
-    lo_poll_samples(cs, r, cancelling);
+    if (!cancelling) create_samples(cs, r);
+    poll_samples(cs, r, cancelling);
     int running = 0;
     for (int i = 0; i < r->created; i++)
         running += !strcmp(r->seen[i], "running");
@@ -264,7 +257,7 @@ static int lo_step(lo_campaigns *cs, lo_crun *r, int cancelling)
              cancelling ? "cancelling: " : "", r->nfinal, r->n, r->nconv, running,
              r->created - r->nfinal - running);
     if (r->nfinal < r->created || (!cancelling && r->created < r->n)) {
-        double now = lo_mono_s();
+        double now = lo_mono();
         if (now - r->last_store >= LO_CAMPAIGN_STORE_S) {
             lo_store_progress(srv->store, r->id, r->n ? 100.0 * r->nfinal / r->n : 0, msg, NULL);
             r->last_store = now;
@@ -291,44 +284,40 @@ static int lo_step(lo_campaigns *cs, lo_crun *r, int cancelling)
     lo_log(LO_LOG_INFO, "campaign finished",
            json_pack("{s:s, s:i, s:i, s:i, s:b}", "campaign", r->id, "samples", r->n, "final",
                      r->nfinal, "converged", r->nconv, "cancelled", cancelling));
-    lo_publish_status(srv, r->id);
+    publish_status(srv, r->id);
     return 1;
 }
 
-static void *lo_coordinator(void *arg)
+static void *coordinator(void *arg)
 {
     lo_campaigns *cs = arg;
     pthread_mutex_lock(&cs->mu);
     while (!cs->stop) {
         if (!cs->kicked) {
-            struct timespec ts;
-            clock_gettime(CLOCK_REALTIME, &ts);
-            long ns = ts.tv_nsec + (long)(LO_CAMPAIGN_TICK_S * 1e9);
-            ts.tv_sec += ns / 1000000000L;
-            ts.tv_nsec = ns % 1000000000L;
+            struct timespec ts = lo_clock_deadline(CLOCK_REALTIME, LO_CAMPAIGN_TICK_S);
             pthread_cond_timedwait(&cs->cv, &cs->mu, &ts);
         }
         cs->kicked = 0;
         if (cs->stop) break;
         /* the list is only shortened here, so walking it unlocked is safe; new runs go on the
          * front and are taken at the next tick */
-        lo_crun *head = cs->runs;
+        crun *head = cs->runs;
         pthread_mutex_unlock(&cs->mu);
-        for (lo_crun *r = head; r; r = r->next) {
+        for (crun *r = head; r; r = r->next) {
             pthread_mutex_lock(&cs->mu);
             int cancelling = r->cancelling;
             pthread_mutex_unlock(&cs->mu);
-            if (r->c && lo_step(cs, r, cancelling)) {
+            if (r->c && campaign_step(cs, r, cancelling)) {
                 cs->srv->engine->campaign_destroy(r->c);
                 r->c = NULL; /* ended: unlinked below */
             }
         }
         pthread_mutex_lock(&cs->mu);
-        for (lo_crun **pp = &cs->runs; *pp;) {
+        for (crun **pp = &cs->runs; *pp;) {
             if (!(*pp)->c) {
-                lo_crun *dead = *pp;
+                crun *dead = *pp;
                 *pp = dead->next;
-                lo_crun_destroy(cs->srv->engine, dead);
+                crun_destroy(cs->srv->engine, dead);
             } else {
                 pp = &(*pp)->next;
             }
@@ -339,7 +328,7 @@ static void *lo_coordinator(void *arg)
 }
 
 /* Takes over a stored campaign (restart): parse, adopt, run. */
-static void lo_resume(lo_campaigns *cs, const char *id)
+static void resume_campaign(lo_campaigns *cs, const char *id)
 {
     lo_server *srv = cs->srv;
     lo_job_row row;
@@ -357,11 +346,11 @@ static void lo_resume(lo_campaigns *cs, const char *id)
         char msg[LO_ERROR_TEXT_MAX + 64];
         snprintf(msg, sizeof msg, "the stored campaign no longer parses: %s", err.text);
         lo_store_finish(srv->store, id, "failed", msg, NULL, NULL, NULL);
-        lo_publish_status(srv, id);
+        publish_status(srv, id);
         lo_job_row_cleanup(&row);
         return;
     }
-    lo_crun *r = lo_crun_create(srv->engine, id, row.owner, c);
+    crun *r = crun_create(srv->engine, id, row.owner, c);
     if (!r) {
         srv->engine->campaign_destroy(c);
         lo_job_row_cleanup(&row);
@@ -372,7 +361,7 @@ static void lo_resume(lo_campaigns *cs, const char *id)
         LO_LOG_INFO, "campaign resumed",
         json_pack("{s:s, s:i, s:b}", "campaign", id, "samples", r->n, "cancelling", r->cancelling));
     lo_job_row_cleanup(&row);
-    lo_add_run(cs, r);
+    add_run(cs, r);
 }
 
 int lo_campaigns_start(lo_server *srv, lo_campaigns **out, lo_error *err)
@@ -407,11 +396,11 @@ int lo_campaigns_start(lo_server *srv, lo_campaigns **out, lo_error *err)
                 if (n < PAGE) break;
             }
             for (int k = 0; k < nids; k++)
-                lo_resume(cs, ids[k]);
+                resume_campaign(cs, ids[k]);
             free(ids);
         }
     }
-    if (pthread_create(&cs->th, NULL, lo_coordinator, cs)) {
+    if (pthread_create(&cs->th, NULL, coordinator, cs)) {
         lo_campaigns_stop(cs);
         return lo_error_set(err, LO_EIO, "", "cannot start the campaign thread");
     }
@@ -429,16 +418,16 @@ void lo_campaigns_stop(lo_campaigns *cs)
     pthread_mutex_unlock(&cs->mu);
     if (cs->started) pthread_join(cs->th, NULL);
     while (cs->runs) {
-        lo_crun *r = cs->runs;
+        crun *r = cs->runs;
         cs->runs = r->next;
-        lo_crun_destroy(cs->srv->engine, r);
+        crun_destroy(cs->srv->engine, r);
     }
     pthread_cond_destroy(&cs->cv);
     pthread_mutex_destroy(&cs->mu);
     free(cs);
 }
 
-static void lo_answer_status(lo_server *srv, const char *id, int status, lo_response *rs)
+static void answer_status(lo_server *srv, const char *id, int status, lo_response *rs)
 {
     lo_job_row row;
     lo_error err;
@@ -498,11 +487,11 @@ void lo_campaign_route_execute(lo_server *srv, const char *owner, const char *id
     if (existing) {
         srv->engine->campaign_destroy(c);
         lo_response_header(rs, "Idempotent-Replayed", "true");
-        lo_answer_status(srv, row.id, 200, rs);
+        answer_status(srv, row.id, 200, rs);
         return;
     }
     lo_store_adopt(srv->store, row.id, NULL);
-    lo_crun *r = lo_crun_create(srv->engine, row.id, owner, c);
+    crun *r = crun_create(srv->engine, row.id, owner, c);
     if (!r) {
         srv->engine->campaign_destroy(c);
         lo_store_finish(srv->store, row.id, "failed", "out of memory", NULL, NULL, NULL);
@@ -511,9 +500,9 @@ void lo_campaign_route_execute(lo_server *srv, const char *owner, const char *id
     }
     lo_log(LO_LOG_INFO, "campaign accepted",
            json_pack("{s:s, s:s, s:i}", "job", row.id, "owner", owner, "samples", r->n));
-    lo_add_run(cs, r);
-    lo_publish_status(srv, row.id);
-    lo_answer_status(srv, row.id, 201, rs);
+    add_run(cs, r);
+    publish_status(srv, row.id);
+    answer_status(srv, row.id, 201, rs);
 }
 
 void lo_campaign_route_dismiss(lo_server *srv, const lo_job_row *row, lo_response *rs)
@@ -528,7 +517,7 @@ void lo_campaign_route_dismiss(lo_server *srv, const lo_job_row *row, lo_respons
     int found = 0;
     if (cs) {
         pthread_mutex_lock(&cs->mu);
-        for (lo_crun *r = cs->runs; r; r = r->next)
+        for (crun *r = cs->runs; r; r = r->next)
             if (!strcmp(r->id, row->id)) {
                 r->cancelling = 1;
                 found = 1;
@@ -537,10 +526,10 @@ void lo_campaign_route_dismiss(lo_server *srv, const lo_job_row *row, lo_respons
         pthread_cond_signal(&cs->cv);
         pthread_mutex_unlock(&cs->mu);
     }
-    /* durable: a restart before the cancel completes finishes it (lo_resume) */
+    /* durable: a restart before the cancel completes finishes it (resume_campaign) */
     lo_store_progress(srv->store, row->id, row->progress,
                       "cancelling: the finished samples are kept", NULL);
     lo_log(LO_LOG_INFO, "campaign cancel requested",
            json_pack("{s:s, s:b}", "job", row->id, "running_here", found));
-    lo_answer_status(srv, row->id, 202, rs);
+    answer_status(srv, row->id, 202, rs);
 }

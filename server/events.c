@@ -8,12 +8,13 @@
 #include "events.h"
 
 #include <errno.h>
-#include <math.h>
 #include <pthread.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <time.h>
+
+#include "lo_clock.h"
 
 #define LO_EVENTS_MAX_CHANNELS 4096
 
@@ -185,15 +186,7 @@ void lo_events_unsubscribe(lo_events_sub *s)
 int lo_events_next(lo_events_sub *s, double timeout_s, char **name, char **data, long *seq)
 {
     lo_events *h = s->h;
-    struct timespec dl;
-    clock_gettime(CLOCK_MONOTONIC, &dl);
-    double whole = floor(timeout_s);
-    dl.tv_sec += (time_t)whole;
-    dl.tv_nsec += (long)((timeout_s - whole) * 1e9);
-    if (dl.tv_nsec >= 1000000000L) {
-        dl.tv_sec++;
-        dl.tv_nsec -= 1000000000L;
-    }
+    struct timespec dl = lo_clock_deadline(CLOCK_MONOTONIC, timeout_s);
     pthread_mutex_lock(&h->mu);
     int rc = 0;
     for (;;) {
@@ -232,15 +225,7 @@ int lo_events_ready(lo_events_sub *s)
 
 unsigned long lo_events_wait_change(lo_events *h, unsigned long seen, double timeout_s)
 {
-    struct timespec dl;
-    clock_gettime(CLOCK_MONOTONIC, &dl);
-    double whole = floor(timeout_s);
-    dl.tv_sec += (time_t)whole;
-    dl.tv_nsec += (long)((timeout_s - whole) * 1e9);
-    if (dl.tv_nsec >= 1000000000L) {
-        dl.tv_sec++;
-        dl.tv_nsec -= 1000000000L;
-    }
+    struct timespec dl = lo_clock_deadline(CLOCK_MONOTONIC, timeout_s);
     pthread_mutex_lock(&h->mu);
     while (h->gen == seen && !h->shutdown)
         if (pthread_cond_timedwait(&h->cv, &h->mu, &dl) == ETIMEDOUT) break;
