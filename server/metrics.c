@@ -6,12 +6,12 @@
 #include "metrics.h"
 
 #include <pthread.h>
-#include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include "store.h"
+#include "textbuf.h"
 
 static const double lo_buckets[] = {0.5, 1, 2, 5, 10, 30, 60, 120, 300, 600, 1800, 3600};
 #define LO_NB    (sizeof lo_buckets / sizeof lo_buckets[0])
@@ -61,84 +61,63 @@ void lo_metrics_solve(lo_metrics *m, double seconds, const char *final_status)
     pthread_mutex_unlock(&m->mu);
 }
 
-typedef struct lo_buf {
-    char *p;
-    size_t n, cap;
-} lo_buf;
-
-static void bprintf(lo_buf *b, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
-static void bprintf(lo_buf *b, const char *fmt, ...)
-{
-    for (;;) {
-        va_list ap;
-        va_start(ap, fmt);
-        int k = vsnprintf(b->p ? b->p + b->n : NULL, b->p ? b->cap - b->n : 0, fmt, ap);
-        va_end(ap);
-        if (k < 0) return;
-        if (b->p && b->n + (size_t)k < b->cap) {
-            b->n += (size_t)k;
-            return;
-        }
-        size_t cap = b->cap ? b->cap * 2 : 4096;
-        while (cap < b->n + (size_t)k + 1)
-            cap *= 2;
-        char *q = realloc(b->p, cap);
-        if (!q) return;
-        b->p = q;
-        b->cap = cap;
-    }
-}
-
 char *lo_metrics_render(lo_metrics *m, const lo_metrics_gauges *g)
 {
     static const char *const stat_names[LO_NSTAT] = {"successful", "failed", "dismissed"};
-    lo_buf b = {0};
-    bprintf(&b, "# HELP landopt_jobs Jobs in the store by state.\n# TYPE landopt_jobs gauge\n");
+    lo_textbuf b = {0};
+    lo_textbuf_printf(
+        &b, "# HELP landopt_jobs Jobs in the store by state.\n# TYPE landopt_jobs gauge\n");
     for (int i = 0; i < 5; i++)
-        bprintf(&b, "landopt_jobs{state=\"%s\"} %ld\n", lo_job_statuses[i], g->jobs[i]);
-    bprintf(&b,
-               "# HELP landopt_queue_length Accepted jobs waiting for a worker.\n"
-               "# TYPE landopt_queue_length gauge\nlandopt_queue_length %ld\n",
-               g->jobs[0]);
-    bprintf(&b,
-               "# HELP landopt_workers Worker processes (solves at once).\n"
-               "# TYPE landopt_workers gauge\nlandopt_workers %d\n",
-               g->workers);
-    bprintf(&b,
-               "# HELP landopt_workers_busy Solves running now.\n"
-               "# TYPE landopt_workers_busy gauge\nlandopt_workers_busy %d\n",
-               g->busy);
-    bprintf(&b,
-               "# HELP landopt_event_streams Open event streams.\n"
-               "# TYPE landopt_event_streams gauge\nlandopt_event_streams %d\n",
-               g->subscribers);
-    bprintf(&b,
-               "# HELP landopt_uptime_seconds Seconds since the daemon started.\n"
-               "# TYPE landopt_uptime_seconds gauge\nlandopt_uptime_seconds %.3f\n",
-               g->uptime_s);
+        lo_textbuf_printf(&b, "landopt_jobs{state=\"%s\"} %ld\n", lo_job_statuses[i], g->jobs[i]);
+    lo_textbuf_printf(&b,
+                      "# HELP landopt_queue_length Accepted jobs waiting for a worker.\n"
+                      "# TYPE landopt_queue_length gauge\nlandopt_queue_length %ld\n",
+                      g->jobs[0]);
+    lo_textbuf_printf(&b,
+                      "# HELP landopt_workers Worker processes (solves at once).\n"
+                      "# TYPE landopt_workers gauge\nlandopt_workers %d\n",
+                      g->workers);
+    lo_textbuf_printf(&b,
+                      "# HELP landopt_workers_busy Solves running now.\n"
+                      "# TYPE landopt_workers_busy gauge\nlandopt_workers_busy %d\n",
+                      g->busy);
+    lo_textbuf_printf(&b,
+                      "# HELP landopt_event_streams Open event streams.\n"
+                      "# TYPE landopt_event_streams gauge\nlandopt_event_streams %d\n",
+                      g->subscribers);
+    lo_textbuf_printf(&b,
+                      "# HELP landopt_uptime_seconds Seconds since the daemon started.\n"
+                      "# TYPE landopt_uptime_seconds gauge\nlandopt_uptime_seconds %.3f\n",
+                      g->uptime_s);
     pthread_mutex_lock(&m->mu);
-    bprintf(&b, "# HELP landopt_http_requests_total HTTP requests by status code.\n"
-                   "# TYPE landopt_http_requests_total counter\n");
+    lo_textbuf_printf(&b, "# HELP landopt_http_requests_total HTTP requests by status code.\n"
+                          "# TYPE landopt_http_requests_total counter\n");
     for (int c = 100; c < 600; c++)
         if (m->http[c])
-            bprintf(&b, "landopt_http_requests_total{code=\"%d\"} %llu\n", c, m->http[c]);
-    bprintf(&b, "# HELP landopt_solve_duration_seconds Wall time of finished solves.\n"
-                   "# TYPE landopt_solve_duration_seconds histogram\n");
+            lo_textbuf_printf(&b, "landopt_http_requests_total{code=\"%d\"} %llu\n", c, m->http[c]);
+    lo_textbuf_printf(&b, "# HELP landopt_solve_duration_seconds Wall time of finished solves.\n"
+                          "# TYPE landopt_solve_duration_seconds histogram\n");
     for (int k = 0; k < LO_NSTAT; k++) {
         unsigned long long cum = 0;
         for (size_t i = 0; i < LO_NB; i++) {
             cum += m->hist[k][i];
-            bprintf(&b, "landopt_solve_duration_seconds_bucket{status=\"%s\",le=\"%g\"} %llu\n",
-                       stat_names[k], lo_buckets[i], cum);
+            lo_textbuf_printf(
+                &b, "landopt_solve_duration_seconds_bucket{status=\"%s\",le=\"%g\"} %llu\n",
+                stat_names[k], lo_buckets[i], cum);
         }
         cum += m->hist[k][LO_NB];
-        bprintf(&b, "landopt_solve_duration_seconds_bucket{status=\"%s\",le=\"+Inf\"} %llu\n",
-                   stat_names[k], cum);
-        bprintf(&b, "landopt_solve_duration_seconds_sum{status=\"%s\"} %.6f\n", stat_names[k],
-                   m->sum[k]);
-        bprintf(&b, "landopt_solve_duration_seconds_count{status=\"%s\"} %llu\n", stat_names[k],
-                   m->count[k]);
+        lo_textbuf_printf(&b,
+                          "landopt_solve_duration_seconds_bucket{status=\"%s\",le=\"+Inf\"} %llu\n",
+                          stat_names[k], cum);
+        lo_textbuf_printf(&b, "landopt_solve_duration_seconds_sum{status=\"%s\"} %.6f\n",
+                          stat_names[k], m->sum[k]);
+        lo_textbuf_printf(&b, "landopt_solve_duration_seconds_count{status=\"%s\"} %llu\n",
+                          stat_names[k], m->count[k]);
     }
     pthread_mutex_unlock(&m->mu);
+    if (b.oom) {
+        free(b.p);
+        return NULL;
+    }
     return b.p;
 }

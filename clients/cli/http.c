@@ -8,6 +8,7 @@
  */
 #include "http.h"
 #include "lo_clock.h"
+#include "textbuf.h"
 
 #include <curl/curl.h>
 #include <ctype.h>
@@ -75,38 +76,14 @@ int lo_http_escape(const char *s, char *out, size_t n)
     return 0;
 }
 
-typedef struct lo_buf {
-    char *p;
-    size_t len, cap;
-    int overflow;
-} lo_buf;
-
 static size_t http_write_body(char *data, size_t size, size_t nmemb, void *userp)
 {
-    lo_buf *b = userp;
     size_t n = size * nmemb;
-    if (b->len + n + 1 > (size_t)LO_HTTP_MAX_BODY) {
-        b->overflow = 1;
-        return 0;
-    }
-    if (b->len + n + 1 > b->cap) {
-        size_t cap = b->cap ? b->cap : 16384;
-        while (cap < b->len + n + 1)
-            cap *= 2;
-        char *p = realloc(b->p, cap);
-        if (!p) return 0;
-        b->p = p;
-        b->cap = cap;
-    }
-    memcpy(b->p + b->len, data, n);
-    b->len += n;
-    b->p[b->len] = '\0';
-    return n;
+    return lo_textbuf_append(userp, data, n) ? 0 : n; /* 0 stops the transfer */
 }
 
 /* Copies the value of header `name` (case-insensitive) from one header line into out. */
-static void http_take_header(const char *line, size_t len, const char *name, char *out,
-                                size_t outn)
+static void http_take_header(const char *line, size_t len, const char *name, char *out, size_t outn)
 {
     size_t k = strlen(name);
     if (len <= k || strncasecmp(line, name, k) || line[k] != ':') return;
@@ -132,7 +109,7 @@ static size_t http_write_header(char *data, size_t size, size_t nmemb, void *use
 }
 
 static struct curl_slist *http_headers(const lo_http_client *c, const char *content_type,
-                                          const char *accept)
+                                       const char *accept)
 {
     char line[700];
     struct curl_slist *h = NULL;
@@ -167,7 +144,7 @@ int lo_http_request(const lo_http_client *c, const char *method, const char *pat
     CURL *h = curl_easy_init();
     if (!h) return lo_error_set(err, LO_ENOMEM, "", "libcurl could not start a transfer");
     char errbuf[CURL_ERROR_SIZE] = "";
-    lo_buf b = {0};
+    lo_textbuf b = LO_TEXTBUF_CAPPED((size_t)LO_HTTP_MAX_BODY - 1);
     struct curl_slist *hdr = http_headers(c, body ? content_type : NULL, "application/json");
     curl_easy_setopt(h, CURLOPT_URL, url);
     curl_easy_setopt(h, CURLOPT_CUSTOMREQUEST, method);
@@ -198,7 +175,7 @@ int lo_http_request(const lo_http_client *c, const char *method, const char *pat
         resp->body = calloc(1, 1);
         if (!resp->body) return lo_error_set(err, LO_ENOMEM, "", "out of memory");
     }
-    if (b.overflow)
+    if (b.full)
         return lo_error_set(err, LO_ELIMIT, "", "the response from %s exceeded %ld bytes", url,
                             LO_HTTP_MAX_BODY);
     if (rc != CURLE_OK) return http_transport_error(rc, c->base, errbuf, err);
@@ -217,8 +194,8 @@ void lo_http_response_cleanup(lo_http_response *resp)
 typedef struct lo_sse {
     lo_sse_handler on_event;
     void *ctx;
-    lo_buf line;            /* partial line */
-    lo_buf data;            /* data lines of the current event, joined with '\n' */
+    lo_textbuf line;        /* partial line */
+    lo_textbuf data;        /* data lines of the current event, joined with '\n' */
     char event[64];         /* current event name */
     char id[LO_SSE_ID_MAX]; /* id: of the current event ("" = none yet) */
     char *last_id;          /* the caller's: the id of the last dispatched event, or NULL */
@@ -228,24 +205,6 @@ typedef struct lo_sse {
     long status;     /* the stream's HTTP status, once known */
     CURL *h;
 } lo_sse;
-
-static int buf_append(lo_buf *b, const char *s, size_t n)
-{
-    if (b->len + n + 1 > (size_t)LO_SSE_EVENT_MAX) return -1;
-    if (b->len + n + 1 > b->cap) {
-        size_t cap = b->cap ? b->cap : 1024;
-        while (cap < b->len + n + 1)
-            cap *= 2;
-        char *p = realloc(b->p, cap);
-        if (!p) return -1;
-        b->p = p;
-        b->cap = cap;
-    }
-    memcpy(b->p + b->len, s, n);
-    b->len += n;
-    b->p[b->len] = '\0';
-    return 0;
-}
 
 static void sse_line(lo_sse *s, char *line, size_t n)
 {
@@ -271,7 +230,7 @@ static void sse_line(lo_sse *s, char *line, size_t n)
     if (fl == 5 && !strncmp(line, "event", 5)) {
         snprintf(s->event, sizeof s->event, "%.*s", (int)vl, val);
     } else if (fl == 4 && !strncmp(line, "data", 4)) {
-        if (buf_append(&s->data, val, vl) || buf_append(&s->data, "\n", 1)) {
+        if (lo_textbuf_append(&s->data, val, vl) || lo_textbuf_append(&s->data, "\n", 1)) {
             s->too_big = 1;
             s->stopped = 1;
         }
@@ -297,7 +256,7 @@ static size_t sse_write(char *data, size_t size, size_t nmemb, void *userp)
                 sse_line(s, s->line.p, s->line.len);
             }
             s->line.len = 0;
-        } else if (buf_append(&s->line, data + i, 1)) {
+        } else if (lo_textbuf_append(&s->line, data + i, 1)) {
             s->too_big = 1;
             s->stopped = 1;
         }
@@ -321,7 +280,12 @@ int lo_http_sse(const lo_http_client *c, const char *path, lo_sse_handler on_eve
         return lo_error_set(err, LO_ELIMIT, "", "the request URL is too long");
     CURL *h = curl_easy_init();
     if (!h) return lo_error_set(err, LO_ENOMEM, "", "libcurl could not start a transfer");
-    lo_sse s = {.on_event = on_event, .ctx = ctx, .h = h, .last_id = last_id};
+    lo_sse s = {.on_event = on_event,
+                .ctx = ctx,
+                .h = h,
+                .last_id = last_id,
+                .line = {.max = (size_t)LO_SSE_EVENT_MAX - 1},
+                .data = {.max = (size_t)LO_SSE_EVENT_MAX - 1}};
     if (deadline_s > 0) s.deadline = lo_mono() + deadline_s;
     char errbuf[CURL_ERROR_SIZE] = "";
     struct curl_slist *hdr = http_headers(c, NULL, "text/event-stream");
@@ -350,8 +314,8 @@ int lo_http_sse(const lo_http_client *c, const char *path, lo_sse_handler on_eve
     *http_status = s.status;
     curl_easy_cleanup(h);
     curl_slist_free_all(hdr);
-    free(s.line.p);
-    free(s.data.p);
+    lo_textbuf_free(&s.line);
+    lo_textbuf_free(&s.data);
     if (s.too_big)
         return lo_error_set(err, LO_ELIMIT, "", "an event from %s exceeded %ld bytes", url,
                             LO_SSE_EVENT_MAX);

@@ -3,7 +3,10 @@
  * monotonic clock advances over a sleep by about the sleep and never goes back; the wall clock
  * is the epoch time of time(2); FNV-1a gives the published 64-bit test vectors and hashes -0 as
  * +0; the choice parser finds each choice of "a|b|c" at its index, nothing else, and lists them;
- * the converged-result predicate is true for optimal and acceptable only.
+ * the converged-result predicate is true for optimal and acceptable only; the deadline of a
+ * condition variable lies the asked time ahead with its nanoseconds normalised; the capped
+ * buffer holds exactly up to its cap, refuses the byte past it (append and printf alike) and
+ * keeps what it had.
  */
 #include <math.h>
 #include <stdio.h>
@@ -16,6 +19,7 @@
 #include "lo_option.h"
 #include "lo_test.h"
 #include "result.h"
+#include "textbuf.h"
 
 static void clocks(void)
 {
@@ -40,7 +44,8 @@ static void fnv1a_vectors(void)
     static const struct {
         const char *s;
         unsigned long long h;
-    } v[] = {{"", 0xcbf29ce484222325ULL}, {"a", 0xaf63dc4c8601ec8cULL},
+    } v[] = {{"", 0xcbf29ce484222325ULL},
+             {"a", 0xaf63dc4c8601ec8cULL},
              {"foobar", 0x85944171f73967e8ULL}};
     for (int k = 0; k < 3; k++) {
         unsigned long long h = lo_fnv1a(LO_FNV64_OFFSET, v[k].s, strlen(v[k].s));
@@ -78,11 +83,48 @@ static void converged(void)
 {
     EXPECT_TRUE(lo_result_status_ok("optimal"));
     EXPECT_TRUE(lo_result_status_ok("acceptable"));
-    static const char *const no[] = {"not_converged", "infeasible", "failed", "cancelled", "",
-                                     "Optimal"};
+    static const char *const no[] = {"not_converged", "infeasible", "failed",
+                                     "cancelled",     "",           "Optimal"};
     for (int k = 0; k < 6; k++)
         EXPECT_TRUE(!lo_result_status_ok(no[k]));
     EXPECT_TRUE(!lo_result_status_ok(NULL));
+}
+
+static void deadline(void)
+{
+    struct timespec now;
+    clock_gettime(CLOCK_MONOTONIC, &now);
+    struct timespec d = lo_clock_deadline(CLOCK_MONOTONIC, 1.75);
+    double ahead = (double)(d.tv_sec - now.tv_sec) + 1e-9 * (double)(d.tv_nsec - now.tv_nsec);
+    fprintf(stderr, "deadline 1.75 s ahead: %.4f s, tv_nsec %ld\n", ahead, d.tv_nsec);
+    EXPECT_RANGE(ahead, 1.75, 1.80);
+    EXPECT_TRUE(d.tv_nsec >= 0 && d.tv_nsec < 1000000000L);
+}
+
+static void capped_buffer(void)
+{
+    lo_textbuf b = LO_TEXTBUF_CAPPED(10);
+    EXPECT_INT_EQ(lo_textbuf_append(&b, "12345", 5), 0);
+    EXPECT_INT_EQ(lo_textbuf_append(&b, "67890", 5), 0); /* exactly the cap */
+    EXPECT_INT_EQ(lo_textbuf_append(&b, "x", 1), LO_ELIMIT);
+    EXPECT_TRUE(b.full);
+    EXPECT_STR_EQ(b.p, "1234567890");
+    fprintf(stderr, "cap 10: holds \"%s\" (%zu bytes), the 11th refused\n", b.p, b.len);
+    lo_textbuf_reset(&b);
+    EXPECT_INT_EQ((int)b.len, 0);
+    lo_textbuf_printf(&b, "%d-%s", 42, "abc");
+    EXPECT_STR_EQ(b.p, "42-abc");
+    lo_textbuf_printf(&b, "%s", "toolong"); /* 6 + 7 > 10: refused whole */
+    EXPECT_TRUE(b.full);
+    EXPECT_STR_EQ(b.p, "42-abc");
+    lo_textbuf_free(&b);
+    EXPECT_TRUE(b.p == NULL && b.max == 10);
+    lo_textbuf u = {0}; /* no cap: grows past the first 4 KiB */
+    for (int k = 0; k < 1000; k++)
+        lo_textbuf_printf(&u, "%08d\n", k);
+    EXPECT_INT_EQ((int)u.len, 9000);
+    EXPECT_TRUE(!u.full && !u.oom && !strncmp(u.p + 8991, "00000999\n", 9));
+    lo_textbuf_free(&u);
 }
 
 int main(void)
@@ -91,5 +133,7 @@ int main(void)
     TEST_RUN(fnv1a_vectors);
     TEST_RUN(choices);
     TEST_RUN(converged);
+    TEST_RUN(deadline);
+    TEST_RUN(capped_buffer);
     return TEST_DONE();
 }
