@@ -38,6 +38,7 @@
 #include <unistd.h>
 
 #include "ipopt_adapter.h"
+#include "lo_clock.h"
 #include "solve_diagnosis.h"
 
 const char *lo_ipopt_version(void)
@@ -62,20 +63,6 @@ typedef struct solve_ctx {
     int iter;
     double inf_pr, inf_du, obj;
 } solve_ctx;
-
-static double now_s(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
-
-static double cpu_now_s(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
-    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
 
 static Bool ok(solve_ctx *c, int rc)
 {
@@ -137,7 +124,7 @@ static Bool cb_iter(Index alg_mod, Index iter, Number obj, Number inf_pr, Number
     c->inf_pr = inf_pr;
     c->inf_du = inf_du;
     c->obj = obj;
-    double el = now_s() - c->t_start;
+    double el = lo_mono() - c->t_start;
     if (c->progress) {
         lo_ocp_progress p = {iter, obj, inf_pr, inf_du, mu, alg_mod == 1, el};
         if (c->progress(c->progress_ctx, &p)) c->cancelled = 1;
@@ -510,13 +497,13 @@ int lo_ocp_solve(lo_ocp *ocp, const lo_solver_options *o, const lo_ocp_guess *gu
     lo_ocp_eval_stats s0, s1;
     lo_ocp_eval_stats_get(ocp, &s0);
     double obj = NAN;
-    double cpu0 = cpu_now_s();
-    c.t_start = now_s();
+    double cpu0 = lo_cpu();
+    c.t_start = lo_mono();
     c.iter = 0;
     c.inf_pr = c.inf_du = NAN;
     int st = IpoptSolve(p, z, g, &obj, res->lambda, res->zl, res->zu, &c);
-    res->wall_s = now_s() - c.t_start;
-    res->cpu_s = cpu_now_s() - cpu0;
+    res->wall_s = lo_mono() - c.t_start;
+    res->cpu_s = lo_cpu() - cpu0;
     FreeIpoptProblem(p); /* closes the journal file: its lines are all written */
     c.oom = oom_watch_end(oom_fd, st);
     lo_ocp_eval_stats_get(ocp, &s1);

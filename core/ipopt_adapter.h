@@ -105,6 +105,9 @@ enum lo_ocp_status {
     LO_OCP_OUT_OF_MEMORY /* MUMPS INFO(1) = -13 or IPOPT's allocator failed (address-space limit) */
 };
 const char *lo_ocp_status_name(int status); /* "optimal", ..., "failed", "out_of_memory" */
+/* 1 for a converged solve (optimal or acceptable), else 0: the core's form of
+ * lo_result_status_ok (api/result.h), which reads the status name. */
+int lo_ocp_status_converged(int status);
 
 #define LO_OCP_DIAG_MAX 16
 #define LO_OCP_DIAG_LEN 384

@@ -24,6 +24,11 @@ double lo_now(void)
     return seconds(CLOCK_REALTIME);
 }
 
+double lo_cpu(void)
+{
+    return seconds(CLOCK_PROCESS_CPUTIME_ID);
+}
+
 struct timespec lo_clock_deadline(clockid_t clock, double after_s)
 {
     struct timespec ts;

@@ -15,6 +15,8 @@
 double lo_mono(void);
 /* Wall clock [s since the epoch] (CLOCK_REALTIME). */
 double lo_now(void);
+/* CPU time of this process [s] (CLOCK_PROCESS_CPUTIME_ID: all its threads). */
+double lo_cpu(void);
 /* The time after_s [s] (>= 0) from now on clock (CLOCK_MONOTONIC or CLOCK_REALTIME), as an
  * absolute timespec with tv_nsec normalised to 0..999999999. */
 struct timespec lo_clock_deadline(clockid_t clock, double after_s);

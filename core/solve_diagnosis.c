@@ -25,6 +25,11 @@ const char *lo_ocp_status_name(int s)
     return s >= 0 && s <= LO_OCP_OUT_OF_MEMORY ? names[s] : "failed";
 }
 
+int lo_ocp_status_converged(int s)
+{
+    return s == LO_OCP_OPTIMAL || s == LO_OCP_ACCEPTABLE;
+}
+
 void lo_ocp_result_cleanup(lo_ocp_result *r)
 {
     if (!r) return;
@@ -285,7 +290,7 @@ void lo_solve_diagnose(lo_ocp_result *r, lo_ocp *ocp, const double *z, double *g
                        const lo_solver_options *o, enum lo_solve_stop stop, int fatal_rc)
 {
     diag_outcome(r, stop, fatal_rc, o);
-    int converged = r->status == LO_OCP_OPTIMAL || r->status == LO_OCP_ACCEPTABLE;
+    int converged = lo_ocp_status_converged(r->status);
     diag_constraints(r, ocp, z, g, o, stop != LO_STOP_OPTIMAL);
     diag_saturation(r, ocp, z);
     if (r->eval.n_domain_errors > 0)

@@ -133,7 +133,7 @@ static void skier_case(double height, double v0, double grav, int expect_contact
             1e3 * r.wall_s / (r.iterations > 0 ? r.iterations : 1) / NN, r.max_violation);
     for (int k = 0; k < r.ndiag; k++)
         fprintf(stderr, "   diag: %s\n", r.diag[k]);
-    EXPECT_TRUE(r.status == LO_OCP_OPTIMAL || r.status == LO_OCP_ACCEPTABLE);
+    EXPECT_TRUE(lo_ocp_status_converged(r.status));
     EXPECT_TRUE(r.max_violation < 1e-3);
     for (int s = 0; s < 9; s++)
         for (int k = 0; k < NN; k++)

@@ -244,7 +244,7 @@ static void test_saturation(void)
     lo_ocp_result r = {0};
     ASSERT_INT_EQ(lo_ocp_solve(o, NULL, &g, NULL, NULL, NULL, &r, NULL), 0);
     print_diag(&r);
-    EXPECT_TRUE(r.status == LO_OCP_OPTIMAL || r.status == LO_OCP_ACCEPTABLE);
+    EXPECT_TRUE(lo_ocp_status_converged(r.status));
     EXPECT_TRUE(any_diag(&r, "u/torque is at its", "saturated"));
     lo_ocp_result_cleanup(&r);
     lo_ocp_destroy(o);
@@ -285,7 +285,7 @@ static void test_domain_errors(void)
     domain_limit = PI + 0.3;
     ASSERT_INT_EQ(lo_ocp_solve(o, NULL, &g, NULL, NULL, NULL, &r, NULL), 0);
     print_diag(&r);
-    EXPECT_TRUE(r.status == LO_OCP_OPTIMAL || r.status == LO_OCP_ACCEPTABLE);
+    EXPECT_TRUE(lo_ocp_status_converged(r.status));
     lo_ocp_result_cleanup(&r);
     /* a fatal error in the middle of the solve */
     domain_limit = 1e9;
