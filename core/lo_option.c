@@ -215,51 +215,47 @@ static int run_hook(const lo_option *o, const void *field, const char *where, lo
     return o->validate ? o->validate(o, field, where, err) : 0;
 }
 
+/* Stores the n bytes at val in field, runs the row's hook and puts the old bytes back when the
+ * hook refuses (a value is stored whole or not at all). */
+static int store(const lo_option *o, char *field, const void *val, size_t n, const char *where,
+                 lo_error *err)
+{
+    char old[LO_OPTION_STR_MAX];
+    if (n > sizeof old) return lo_error_set(err, LO_EINVAL, where, "'%s' is too long", o->name);
+    memcpy(old, field, n);
+    memcpy(field, val, n);
+    int rc = run_hook(o, field, where, err);
+    if (rc) memcpy(field, old, n);
+    return rc;
+}
+
 int lo_option_set(const lo_option *o, void *base, const lo_value *v, double max, const char *where,
                   lo_error *err)
 {
     char *field = (char *)base + o->offset;
     const char *text = v->kind == LO_VAL_TEXT ? v->str : NULL;
+    const char *str = v->kind == LO_VAL_STRING || v->kind == LO_VAL_TEXT ? v->str : NULL;
     if (isnan(max)) max = o->max;
+    int i;
     switch (o->type) {
-    case LO_OPT_BOOL: {
-        int b;
+    case LO_OPT_BOOL:
         if (v->kind == LO_VAL_BOOL)
-            b = v->num != 0;
-        else if (!text_bool(text, &b))
+            i = v->num != 0;
+        else if (!text_bool(text, &i))
             return type_error(o, max, where, err);
-        int old = *(int *)field;
-        *(int *)field = b;
-        int rc = run_hook(o, field, where, err);
-        if (rc) *(int *)field = old;
-        return rc;
-    }
-    case LO_OPT_ENUM: {
-        const char *s = v->kind == LO_VAL_STRING || v->kind == LO_VAL_TEXT ? v->str : NULL;
-        int idx = lo_choice_index(o->choices, s);
-        if (idx < 0) return type_error(o, max, where, err);
-        int old = *(int *)field;
-        *(int *)field = idx;
-        int rc = run_hook(o, field, where, err);
-        if (rc) *(int *)field = old;
-        return rc;
-    }
+        return store(o, field, &i, sizeof i, where, err);
+    case LO_OPT_ENUM:
+        if ((i = lo_choice_index(o->choices, str)) < 0) return type_error(o, max, where, err);
+        return store(o, field, &i, sizeof i, where, err);
     case LO_OPT_STR: {
-        const char *s = v->kind == LO_VAL_STRING || v->kind == LO_VAL_TEXT ? v->str : NULL;
-        if (!s || (o->choices && lo_choice_index(o->choices, s) < 0))
+        if (!str || (o->choices && lo_choice_index(o->choices, str) < 0))
             return type_error(o, max, where, err);
-        size_t n = strlen(s);
+        size_t n = strlen(str);
         if (n >= o->size)
             return lo_error_set(err, LO_EINVAL, where,
                                 "'%s' is %zu bytes long; it must be shorter than %zu bytes (%s)",
                                 o->name, n, o->size, o->doc ? o->doc : "");
-        char old[2048];
-        size_t keep = o->size < sizeof old ? o->size : sizeof old;
-        memcpy(old, field, keep);
-        memcpy(field, s, n + 1);
-        int rc = run_hook(o, field, where, err);
-        if (rc) memcpy(field, old, keep);
-        return rc;
+        return store(o, field, str, n + 1, where, err);
     }
     case LO_OPT_ARRAY:
         return type_error(o, max, where, err); /* arrays are set element by element */
@@ -270,34 +266,15 @@ int lo_option_set(const lo_option *o, void *base, const lo_value *v, double max,
             d = (double)v->ival;
         else if (v->kind == LO_VAL_NUMBER && !integral)
             d = v->num;
-        else if (v->kind == LO_VAL_TEXT && text_number(text, &d))
-            ;
-        else
+        else if (!(v->kind == LO_VAL_TEXT && text_number(text, &d)))
             return type_error(o, max, where, err);
         if (integral && d != floor(d)) return type_error(o, max, where, err);
         if (!(d >= o->min && d <= max)) return range_error(o, d, max, where, err);
-        union {
-            double d;
-            int i;
-            long l;
-        } old;
-        memcpy(&old, field,
-               o->type == LO_OPT_INT    ? sizeof(int)
-               : o->type == LO_OPT_LONG ? sizeof(long)
-                                        : sizeof(double));
-        if (o->type == LO_OPT_INT)
-            *(int *)field = (int)d;
-        else if (o->type == LO_OPT_LONG)
-            *(long *)field = (long)d;
-        else
-            *(double *)field = d;
-        int rc = run_hook(o, field, where, err);
-        if (rc)
-            memcpy(field, &old,
-                   o->type == LO_OPT_INT    ? sizeof(int)
-                   : o->type == LO_OPT_LONG ? sizeof(long)
-                                            : sizeof(double));
-        return rc;
+        long l = (long)d;
+        i = (int)d;
+        if (o->type == LO_OPT_INT) return store(o, field, &i, sizeof i, where, err);
+        if (o->type == LO_OPT_LONG) return store(o, field, &l, sizeof l, where, err);
+        return store(o, field, &d, sizeof d, where, err);
     }
     }
 }

@@ -36,6 +36,9 @@ typedef enum lo_option_type {
     LO_OPT_ARRAY       /* double[size], every element in min..max */
 } lo_option_type;
 
+/* The longest LO_OPT_STR field a row may have [bytes incl. NUL]. */
+#define LO_OPTION_STR_MAX 4096
+
 /* Row flags. */
 #define LO_OPT_ESTIMATE   1 /* the default is an engineering estimate (model parameters, [E]) */
 #define LO_OPT_PER_MUSCLE 2 /* one field per muscle (model parameters: muscles.<name>.<field>) */
