@@ -133,16 +133,29 @@ static int http_transport_error(CURLcode rc, const char *url, const char *errbuf
                         errbuf[0] ? errbuf : curl_easy_strerror(rc));
 }
 
+/* The URL of path on c's daemon into url, and a new transfer: NULL with *code and err set when
+ * the URL is too long or libcurl cannot start one. */
+static CURL *http_start(const lo_http_client *c, const char *path, char *url, size_t size,
+                        int *code, lo_error *err)
+{
+    http_global_init();
+    if ((size_t)snprintf(url, size, "%s%s", c->base, path) >= size) {
+        *code = lo_error_set(err, LO_ELIMIT, "", "the request URL is too long");
+        return NULL;
+    }
+    CURL *h = curl_easy_init();
+    if (!h) *code = lo_error_set(err, LO_ENOMEM, "", "libcurl could not start a transfer");
+    return h;
+}
+
 int lo_http_request(const lo_http_client *c, const char *method, const char *path, const char *body,
                     const char *content_type, lo_http_response *resp, lo_error *err)
 {
     memset(resp, 0, sizeof *resp);
-    http_global_init();
     char url[LO_HTTP_URL_MAX + 1024];
-    if ((size_t)snprintf(url, sizeof url, "%s%s", c->base, path) >= sizeof url)
-        return lo_error_set(err, LO_ELIMIT, "", "the request URL is too long");
-    CURL *h = curl_easy_init();
-    if (!h) return lo_error_set(err, LO_ENOMEM, "", "libcurl could not start a transfer");
+    int code;
+    CURL *h = http_start(c, path, url, sizeof url, &code, err);
+    if (!h) return code;
     char errbuf[CURL_ERROR_SIZE] = "";
     lo_textbuf b = LO_TEXTBUF_CAPPED((size_t)LO_HTTP_MAX_BODY - 1);
     struct curl_slist *hdr = http_headers(c, body ? content_type : NULL, "application/json");
@@ -273,13 +286,11 @@ static int sse_progress(void *userp, curl_off_t dt, curl_off_t dn, curl_off_t ut
 int lo_http_sse(const lo_http_client *c, const char *path, lo_sse_handler on_event, void *ctx,
                 double deadline_s, char *last_id, long *http_status, lo_error *err)
 {
-    http_global_init();
     *http_status = 0;
     char url[LO_HTTP_URL_MAX + 1024];
-    if ((size_t)snprintf(url, sizeof url, "%s%s", c->base, path) >= sizeof url)
-        return lo_error_set(err, LO_ELIMIT, "", "the request URL is too long");
-    CURL *h = curl_easy_init();
-    if (!h) return lo_error_set(err, LO_ENOMEM, "", "libcurl could not start a transfer");
+    int code;
+    CURL *h = http_start(c, path, url, sizeof url, &code, err);
+    if (!h) return code;
     lo_sse s = {.on_event = on_event,
                 .ctx = ctx,
                 .h = h,
