@@ -15,6 +15,7 @@
 #include "file.h"
 #include "knee_json.h"
 #include "model.h"
+#include "option_json.h"
 
 #include <errno.h>
 #include <stdio.h>
@@ -93,43 +94,27 @@ static int read_leaf(const json_t *val, const lo_param_info *info, lo_model_para
                      lo_error *err)
 {
     char ptr[LO_ERROR_POINTER_MAX];
-    double *dst = lo_model_params_value(p, info);
+    lo_option row;
+    lo_model_params_row(info, &row);
+    pointer_of(info->name, NULL, -1, ptr, sizeof ptr);
+    if (info->n == 1) return lo_option_set_json(&row, p, val, row.max, ptr, err);
+    if (!json_is_array(val) || (int)json_array_size(val) != info->n) {
+        char range[96];
+        return lo_error_set(err, LO_EINVAL, ptr,
+                            "'%s' must be an array of %d numbers in %s %s (%s)", info->name,
+                            info->n, lo_option_allowed_text(&row, row.max, range, sizeof range),
+                            info->unit, info->doc);
+    }
+    /* element by element into a copy, so a bad element leaves p as it was */
     double tmp[LO_PARAM_ARRAY_MAX];
-    if (info->n == 1) {
-        if (!json_is_number(val)) {
-            pointer_of(info->name, NULL, -1, ptr, sizeof ptr);
-            return lo_error_set(err, LO_EINVAL, ptr, "%s must be a number in %s (from %g to %g)",
-                                info->name, info->unit, info->min, info->max);
-        }
-        tmp[0] = json_number_value(val);
-    } else {
-        pointer_of(info->name, NULL, -1, ptr, sizeof ptr);
-        if (!json_is_array(val))
-            return lo_error_set(err, LO_EINVAL, ptr,
-                                "%s must be an array of %d numbers in %s (each from %g to %g)",
-                                info->name, info->n, info->unit, info->min, info->max);
-        if ((int)json_array_size(val) != info->n)
-            return lo_error_set(err, LO_EINVAL, ptr, "%s must have exactly %d values, not %zu (%s)",
-                                info->name, info->n, json_array_size(val), info->doc);
-        for (int j = 0; j < info->n; j++) {
-            const json_t *e = json_array_get(val, (size_t)j);
-            if (!json_is_number(e)) {
-                pointer_of(info->name, NULL, j, ptr, sizeof ptr);
-                return lo_error_set(err, LO_EINVAL, ptr, "%s[%d] must be a number in %s",
-                                    info->name, j, info->unit);
-            }
-            tmp[j] = json_number_value(e);
-        }
-    }
+    row.type = LO_OPT_DOUBLE;
     for (int j = 0; j < info->n; j++) {
-        if (tmp[j] >= info->min && tmp[j] <= info->max) continue;
-        pointer_of(info->name, NULL, info->n > 1 ? j : -1, ptr, sizeof ptr);
-        char idx[16] = "";
-        if (info->n > 1) snprintf(idx, sizeof idx, "[%d]", j);
-        return lo_error_set(err, LO_EINVAL, ptr, "%s%s is %g; it must be from %g to %g %s (%s)",
-                            info->name, idx, tmp[j], info->min, info->max, info->unit, info->doc);
+        row.offset = (size_t)j * sizeof(double);
+        pointer_of(info->name, NULL, j, ptr, sizeof ptr);
+        int rc = lo_option_set_json(&row, tmp, json_array_get(val, (size_t)j), row.max, ptr, err);
+        if (rc) return rc;
     }
-    memcpy(dst, tmp, sizeof(double) * (size_t)info->n);
+    memcpy(lo_model_params_value(p, info), tmp, sizeof(double) * (size_t)info->n);
     return 0;
 }
 

@@ -176,10 +176,13 @@ static int type_error(const lo_option *o, double max, const char *where, lo_erro
 static int range_error(const lo_option *o, double v, double max, const char *where, lo_error *err)
 {
     int code = v > max && max < o->max ? LO_ELIMIT : LO_EINVAL;
-    return lo_error_set(err, code, where,
-                        "'%s' = %.15g is out of range: allowed %.15g..%.15g%s%s%s (%s)", o->name, v,
-                        o->min, max, o->unit && *o->unit ? " " : "", o->unit ? o->unit : "",
-                        code == LO_ELIMIT ? ", this service's limit" : "", o->doc ? o->doc : "");
+    char vt[40], lo[40], hi[40];
+    return lo_error_set(err, code, where, "'%s' = %s is out of range: allowed %s..%s%s%s%s (%s)",
+                        o->name, lo_option_number_text(v, vt, sizeof vt),
+                        lo_option_number_text(o->min, lo, sizeof lo),
+                        lo_option_number_text(max, hi, sizeof hi), o->unit && *o->unit ? " " : "",
+                        o->unit ? o->unit : "", code == LO_ELIMIT ? ", this service's limit" : "",
+                        o->doc ? o->doc : "");
 }
 
 /* text as a number: all of it, finite */

@@ -3,10 +3,10 @@
  *
  * The table below lists every number of lo_model_params (except the knee data, which the knee
  * model owns: knee.c, api/knee_json.c) once, as an lo_option row (lo_option.h): its JSON name,
- * its default, unit, allowed range, provenance, an estimate flag and a sentence of documentation. The JSON loader, the range checks and
- * `landopt model describe` all walk it, so a parameter added here is loadable, checked and
- * documented at once. Entries marked per-muscle expand to one entry per muscle, named
- * "muscles.<lo_muscle_name(j)>.<field>".
+ * its default, unit, allowed range, provenance, an estimate flag and a sentence of documentation.
+ * The JSON loader, the range checks and `landopt model describe` all walk it, so a parameter added
+ * here is loadable, checked and documented at once. Entries marked per-muscle expand to one entry
+ * per muscle, named "muscles.<lo_muscle_name(j)>.<field>".
  *
  * Provenance tags as in docs/PARAMETERS.md section 0: [V] checked against a source, [V-H]
  * Heinrich et al. 2020, [D] derived, [E] engineering estimate (is_estimate = 1). Every value's
@@ -356,22 +356,26 @@ static void name_to_pointer(const char *name, int index, char *buf, size_t n)
     if (index >= 0) snprintf(buf + k, n - k, "/%d", index);
 }
 
+void lo_model_params_row(const lo_param_info *info, lo_option *row)
+{
+    *row = *info->row;
+    row->name = info->name;
+    row->offset = info->offset;
+    row->flags &= ~LO_OPT_PER_MUSCLE;
+}
+
 int lo_model_params_validate(const lo_model_params *p, lo_error *err)
 {
     lo_param_info info;
+    lo_option row;
     char ptr[LO_ERROR_POINTER_MAX];
     int n = lo_model_params_count();
     for (int i = 0; i < n; i++) {
         lo_model_params_info(i, &info);
-        const double *v = lo_model_params_cvalue(p, &info);
-        for (int j = 0; j < info.n; j++) {
-            if (isfinite(v[j]) && v[j] >= info.min && v[j] <= info.max) continue;
-            name_to_pointer(info.name, info.n > 1 ? j : -1, ptr, sizeof ptr);
-            return lo_error_set(
-                err, LO_EINVAL, ptr, "%s%s%d%s is %g; it must be a number from %g to %g %s (%s)",
-                info.name, info.n > 1 ? "[" : "", info.n > 1 ? j : 0, info.n > 1 ? "]" : "", v[j],
-                info.min, info.max, info.unit, info.doc);
-        }
+        lo_model_params_row(&info, &row);
+        name_to_pointer(info.name, -1, ptr, sizeof ptr);
+        int rc = lo_option_check(&row, p, row.max, ptr, err);
+        if (rc) return rc;
     }
     /* cross-field rules */
     const lo_joint_limit *lim[2] = {&p->hip_limit, &p->knee_limit};

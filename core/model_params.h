@@ -202,6 +202,11 @@ int lo_model_params_find(const char *name);
 double *lo_model_params_value(lo_model_params *p, const lo_param_info *info);
 const double *lo_model_params_cvalue(const lo_model_params *p, const lo_param_info *info);
 
+/* The row of entry info as one of lo_model_params (its dotted name, its offset in the struct; a
+ * per-muscle row for that muscle), for lo_option_set / lo_option_check. row->name points into
+ * info. */
+void lo_model_params_row(const lo_param_info *info, lo_option *row);
+
 /* Writes a stable hash of all values (table entries and the knee data) as 16 hex digits + NUL
  * into hex (FNV-1a 64 over the IEEE-754 bytes, little-endian order). */
 void lo_model_params_hash(const lo_model_params *p, char hex[17]);
