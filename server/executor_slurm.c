@@ -34,6 +34,7 @@
 #include "file.h"
 #include "log.h"
 #include "result.h"
+#include "textbuf.h"
 
 #define LO_SLURM_CMD_S   30.0 /* deadline of one sbatch/squeue/scancel [s] */
 #define LO_SLURM_PATH    (LO_SETTING_STR_MAX + 128)
@@ -151,8 +152,9 @@ static int run_command(char *const argv[], char **out, char *errtext, size_t err
         format_into(errtext, errcap, "fork: %s", strerror(errno));
         return -1;
     }
-    char *ob = NULL, eb[4096];
-    size_t on = 0, ocap = 0, en = 0;
+    lo_textbuf ob = LO_TEXTBUF_CAPPED((size_t)LO_SLURM_OUT_MAX - 1);
+    char eb[4096];
+    size_t en = 0;
     int open_o = 1, open_e = 1, late = 0;
     double deadline = lo_mono() + LO_SLURM_CMD_S;
     while (open_o || open_e) {
@@ -171,22 +173,8 @@ static int run_command(char *const argv[], char **out, char *errtext, size_t err
             ssize_t k = read(po[0], chunk, sizeof chunk);
             if (k <= 0) {
                 open_o = 0;
-            } else if (out && on + (size_t)k < (size_t)LO_SLURM_OUT_MAX) {
-                if (on + (size_t)k + 1 > ocap) {
-                    size_t c = ocap ? ocap * 2 : 65536;
-                    while (c < on + (size_t)k + 1)
-                        c *= 2;
-                    char *nb = realloc(ob, c);
-                    if (!nb) {
-                        open_o = 0;
-                        continue;
-                    }
-                    ob = nb;
-                    ocap = c;
-                }
-                memcpy(ob + on, chunk, (size_t)k);
-                on += (size_t)k;
-                ob[on] = 0;
+            } else if (out && lo_textbuf_append(&ob, chunk, (size_t)k) == LO_ENOMEM) {
+                open_o = 0; /* output past the cap is read and dropped */
             }
         }
         if (open_e && pf[1].revents) {
@@ -222,13 +210,13 @@ static int run_command(char *const argv[], char **out, char *errtext, size_t err
     format_into(errtext, errcap, "%s", last ? last + 1 : eb);
     if (late) {
         format_into(errtext, errcap, "%s did not answer within %.0f s", argv[0], LO_SLURM_CMD_S);
-        free(ob);
+        lo_textbuf_free(&ob);
         return -1;
     }
     if (out)
-        *out = ob;
+        *out = ob.p;
     else
-        free(ob);
+        lo_textbuf_free(&ob);
     if (WIFEXITED(st)) {
         if (WEXITSTATUS(st) == 127 && !errtext[0])
             format_into(errtext, errcap, "cannot run %s (not found?)", argv[0]);
@@ -240,7 +228,7 @@ static int run_command(char *const argv[], char **out, char *errtext, size_t err
 /* ---- the slurm_jobs table ---- */
 
 static int db_exec(lo_slurm *s, const char *sql, const char *id, long slurm_id, int cancel,
-                      const char *dir, double submitted)
+                   const char *dir, double submitted)
 {
     pthread_mutex_lock(&s->db_mu);
     sqlite3_stmt *st = NULL;
@@ -265,9 +253,9 @@ static int db_exec(lo_slurm *s, const char *sql, const char *id, long slurm_id, 
 static int db_record(lo_slurm *s, const lo_sjob *j)
 {
     return db_exec(s,
-                      "INSERT OR REPLACE INTO slurm_jobs(job_id, slurm_id, cancel, dir, submitted)"
-                      " VALUES (?1, ?2, ?3, ?4, ?5)",
-                      j->id, j->slurm_id, j->cancel ? 1 : 0, j->dir, j->submitted);
+                   "INSERT OR REPLACE INTO slurm_jobs(job_id, slurm_id, cancel, dir, submitted)"
+                   " VALUES (?1, ?2, ?3, ?4, ?5)",
+                   j->id, j->slurm_id, j->cancel ? 1 : 0, j->dir, j->submitted);
 }
 
 static void db_forget(lo_slurm *s, const char *id)
@@ -400,11 +388,11 @@ static void read_progress(lo_slurm *s, lo_sjob *j)
         /* while squeue fails the message keeps saying so: the solve goes on, Slurm is silent */
         const char *stage = json_string_value(json_object_get(last, "stage"));
         format_into(j->pending_msg, sizeof j->pending_msg,
-               "Slurm job %ld%s: %s%siteration %lld, objective %.6g", j->slurm_id,
-               j->told_unreachable ? " (Slurm does not answer; followed by its files)" : "",
-               stage ? stage : "", stage && *stage ? ": " : "",
-               (long long)json_integer_value(json_object_get(last, "iteration")),
-               json_number_value(json_object_get(last, "objective")));
+                    "Slurm job %ld%s: %s%siteration %lld, objective %.6g", j->slurm_id,
+                    j->told_unreachable ? " (Slurm does not answer; followed by its files)" : "",
+                    stage ? stage : "", stage && *stage ? ": " : "",
+                    (long long)json_integer_value(json_object_get(last, "iteration")),
+                    json_number_value(json_object_get(last, "objective")));
         j->store_pending = 1;
     }
     json_decref(last);
@@ -420,13 +408,14 @@ static void read_progress(lo_slurm *s, lo_sjob *j)
 /* The job's final state: store, metrics, log, event; the record and (unless failed) the
  * directory go. Returns 0, or -1 if the store refused (the job stays tracked, tried again). */
 static int finish_job(lo_slurm *s, lo_sjob *j, const char *status, const char *msg,
-                     const char *result, const char *result_status)
+                      const char *result, const char *result_status)
 {
     lo_error err;
     lo_error_clear(&err);
     char full[1200];
     int keep = !strcmp(status, "failed");
-    format_into(full, sizeof full, "%s%s%s", msg, keep ? "; its files are in " : "", keep ? j->dir : "");
+    format_into(full, sizeof full, "%s%s%s", msg, keep ? "; its files are in " : "",
+                keep ? j->dir : "");
     if (lo_store_finish(s->store, j->id, status, full, result, result_status, &err)) {
         if (err.code == LO_ENOTFOUND || err.code == LO_ECONFLICT) {
             /* the row is no longer running (finished by an earlier daemon): forget it */
@@ -465,37 +454,38 @@ static void slurm_reason(lo_slurm *s, const lo_sjob *j, char *msg, size_t cap)
     last_line(j, tail, sizeof tail);
     if (!strcmp(st, "TIMEOUT"))
         format_into(msg, cap, "Slurm stopped job %ld at its time limit (TIMEOUT, --time=%ld min)",
-               j->slurm_id, j->time_limit);
+                    j->slurm_id, j->time_limit);
     else if (!strcmp(st, "OUT_OF_MEMORY"))
         format_into(msg, cap,
-               "Slurm job %ld ran out of memory (OUT_OF_MEMORY; --mem=%ld MiB from "
-               "job_memory_mb)",
-               j->slurm_id, s->cfg.job_memory_mb);
+                    "Slurm job %ld ran out of memory (OUT_OF_MEMORY; --mem=%ld MiB from "
+                    "job_memory_mb)",
+                    j->slurm_id, s->cfg.job_memory_mb);
     else if (!strcmp(st, "NODE_FAIL"))
         format_into(msg, cap, "Slurm job %ld failed with its node %s (NODE_FAIL)", j->slurm_id,
-               j->nodes);
+                    j->nodes);
     else if (!strcmp(st, "PREEMPTED"))
         format_into(msg, cap, "Slurm preempted job %ld (PREEMPTED)", j->slurm_id);
     else if (!strcmp(st, "CANCELLED"))
         format_into(msg, cap, "Slurm job %ld was cancelled outside landoptd (CANCELLED, reason %s)",
-               j->slurm_id, j->reason);
+                    j->slurm_id, j->reason);
     else if (!strcmp(st, "COMPLETED"))
         format_into(msg, cap,
-               "Slurm job %ld completed but no result reached %s/result.json within "
-               "slurm_result_grace_s (%g s): is slurm_dir the same shared directory on the "
-               "nodes?%s%s",
-               j->slurm_id, j->dir, s->cfg.slurm_result_grace_s, *tail ? " slurm.out: " : "", tail);
+                    "Slurm job %ld completed but no result reached %s/result.json within "
+                    "slurm_result_grace_s (%g s): is slurm_dir the same shared directory on the "
+                    "nodes?%s%s",
+                    j->slurm_id, j->dir, s->cfg.slurm_result_grace_s, *tail ? " slurm.out: " : "",
+                    tail);
     else if (!*st)
         format_into(msg, cap,
-               "Slurm no longer knows job %ld (it ended more than MinJobAge ago, or slurmctld "
-               "lost its state) and it left no result in %s%s%s",
-               j->slurm_id, j->dir, *tail ? "; slurm.out: " : "", tail);
+                    "Slurm no longer knows job %ld (it ended more than MinJobAge ago, or slurmctld "
+                    "lost its state) and it left no result in %s%s%s",
+                    j->slurm_id, j->dir, *tail ? "; slurm.out: " : "", tail);
     else {
         int sig = j->exit_code & 0x7f;
         char sigs[32] = "";
         if (sig) format_into(sigs, sizeof sigs, ", signal %d", sig);
-        format_into(msg, cap, "Slurm job %ld ended %s (reason %s, exit code %d%s)%s%s", j->slurm_id, st,
-               j->reason, (j->exit_code >> 8) & 0xff, sigs, *tail ? ": " : "", tail);
+        format_into(msg, cap, "Slurm job %ld ended %s (reason %s, exit code %d%s)%s%s", j->slurm_id,
+                    st, j->reason, (j->exit_code >> 8) & 0xff, sigs, *tail ? ": " : "", tail);
     }
 }
 
@@ -542,9 +532,9 @@ static int follow(lo_slurm *s, lo_sjob *j, const lo_sq_job *sq, int nsq)
     } else if (!j->told_unreachable) {
         j->told_unreachable = 1;
         set_message(s, j,
-                   "Slurm does not answer (%s); job %ld is kept and followed again when "
-                   "slurmctld answers",
-                   s->last_error, j->slurm_id);
+                    "Slurm does not answer (%s); job %ld is kept and followed again when "
+                    "slurmctld answers",
+                    s->last_error, j->slurm_id);
     }
 
     read_progress(s, j);
@@ -558,7 +548,7 @@ static int follow(lo_slurm *s, lo_sjob *j, const lo_sq_job *sq, int nsq)
     if (big) {
         char msg[256];
         format_into(msg, sizeof msg, "the result is larger than max_result_bytes (%ld)",
-               s->cfg.max_result_bytes);
+                    s->cfg.max_result_bytes);
         return finish_job(s, j, "failed", msg, NULL, NULL) == 0;
     }
     if (text) {
@@ -575,7 +565,7 @@ static int follow(lo_slurm *s, lo_sjob *j, const lo_sq_job *sq, int nsq)
             status = "dismissed";
             store = 0;
             format_into(msg, sizeof msg, "dismissed while running in Slurm (job %ld, after %.1f s)",
-                   j->slurm_id, now - j->t_mono);
+                        j->slurm_id, now - j->t_mono);
         } else if (lo_result_status_ok(rstat)) {
             status = "successful";
             format_into(msg, sizeof msg, "result status: %s (Slurm job %ld)", rstat, j->slurm_id);
@@ -588,8 +578,8 @@ static int follow(lo_slurm *s, lo_sjob *j, const lo_sq_job *sq, int nsq)
                 slurm_reason(s, j, msg, sizeof msg);
             else
                 format_into(msg, sizeof msg,
-                       "the solve in Slurm job %ld was stopped by a signal (Slurm state %s)",
-                       j->slurm_id, *j->state ? j->state : "unknown");
+                            "the solve in Slurm job %ld was stopped by a signal (Slurm state %s)",
+                            j->slurm_id, *j->state ? j->state : "unknown");
         } else {
             format_into(msg, sizeof msg, "result status: %s (Slurm job %ld)", rstat, j->slurm_id);
         }
@@ -607,7 +597,7 @@ static int follow(lo_slurm *s, lo_sjob *j, const lo_sq_job *sq, int nsq)
     if (j->cancel && (!q || final_state(j->state))) {
         char msg[200];
         format_into(msg, sizeof msg, "dismissed in Slurm (job %ld, %s, after %.1f s)", j->slurm_id,
-               *j->state ? j->state : "gone", now - j->t_mono);
+                    *j->state ? j->state : "gone", now - j->t_mono);
         return finish_job(s, j, "dismissed", msg, NULL, NULL) == 0;
     }
     if (!j->slurm_id) {
@@ -669,7 +659,7 @@ static int run_squeue(lo_slurm *s, json_t **doc, lo_sq_job **jobs, int *n)
         const char *src = jstr(e0, "source"), *desc = jstr(e0, "description");
         char both[512];
         format_into(both, sizeof both, "%s: %s%s%s", src ? src : "squeue", desc ? desc : "error",
-               *errtext ? "; " : "", errtext);
+                    *errtext ? "; " : "", errtext);
         memcpy(errtext, both, sizeof errtext);
         arr = NULL;
     }
@@ -678,11 +668,11 @@ static int run_squeue(lo_slurm *s, json_t **doc, lo_sq_job **jobs, int *n)
         if (json_array_size(errs) > 0)
             format_into(s->last_error, sizeof s->last_error, "squeue --json: %s", errtext);
         else if (rc == 0)
-            format_into(s->last_error, sizeof s->last_error, "squeue --json printed no job list%s%s",
-                   d ? "" : ": ", d ? "" : je.text);
+            format_into(s->last_error, sizeof s->last_error,
+                        "squeue --json printed no job list%s%s", d ? "" : ": ", d ? "" : je.text);
         else
             format_into(s->last_error, sizeof s->last_error, "squeue exited %d: %s", rc,
-                   *errtext ? errtext : "no message");
+                        *errtext ? errtext : "no message");
         s->squeue_failures++;
         s->last_fail = lo_now();
         int was = s->reachable || !s->polled;
@@ -771,7 +761,7 @@ static int prepare(lo_slurm *s, const lo_job_row *row, lo_sjob *j, char *msg, si
     lo_error_clear(&err);
     if (!doc || s->engine->job_parse(row->process, doc, &s->limits, &job, &err)) {
         format_into(msg, cap, "the stored job is no longer valid: %s%s%s", doc ? err.text : je.text,
-               *err.pointer ? " at " : "", err.pointer);
+                    *err.pointer ? " at " : "", err.pointer);
         json_decref(doc);
         return -1;
     }
@@ -822,17 +812,17 @@ static int prepare(lo_slurm *s, const lo_job_row *row, lo_sjob *j, char *msg, si
     if (s->cfg.job_nice > 0) format_into(nice, sizeof nice, "nice -n %d ", s->cfg.job_nice);
     char script[6 * LO_SETTING_STR_MAX];
     format_into(script, sizeof script,
-           "#!/bin/sh\n"
-           "# landoptd job %s (server/executor_slurm.c); the daemon follows this directory\n"
-           "export OPENBLAS_NUM_THREADS=%d OMP_NUM_THREADS=%d\n"
-           "exec %s%s solve job.json -o result.json --progress-json progress.jsonl "
-           "--limits limits.json --exact --quiet%s\n",
-           row->id, s->cfg.slurm_cpus, s->cfg.slurm_cpus, nice, bin, model);
+                "#!/bin/sh\n"
+                "# landoptd job %s (server/executor_slurm.c); the daemon follows this directory\n"
+                "export OPENBLAS_NUM_THREADS=%d OMP_NUM_THREADS=%d\n"
+                "exec %s%s solve job.json -o result.json --progress-json progress.jsonl "
+                "--limits limits.json --exact --quiet%s\n",
+                row->id, s->cfg.slurm_cpus, s->cfg.slurm_cpus, nice, bin, model);
     format_into(path, sizeof path, "%s/run.sh", j->dir);
     bad = bad || write_file(path, script, 0750);
     if (bad) {
         format_into(msg, cap, "cannot write the job's files in %s (slurm_dir): %s", j->dir,
-               strerror(errno));
+                    strerror(errno));
         return -1;
     }
     return 0;
@@ -1066,7 +1056,8 @@ static int reattach(lo_slurm *s, int *attached, int *requeued, lo_error *err)
         ids = ni;
         for (int i = 0; i < n; i++) {
             /* a campaign runs in the daemon (campaigns.c), never in Slurm: not ours to re-queue */
-            if (strcmp(rows[i].process, "campaign")) format_into(ids[nids++], LO_JOB_ID_MAX, "%s", rows[i].id);
+            if (strcmp(rows[i].process, "campaign"))
+                format_into(ids[nids++], LO_JOB_ID_MAX, "%s", rows[i].id);
             lo_job_row_cleanup(&rows[i]);
         }
         if (n < PAGE) break;

@@ -33,6 +33,7 @@
 
 #include "log.h"
 #include "routes.h"
+#include "textbuf.h"
 
 typedef struct lo_sse lo_sse;
 typedef struct lo_conn lo_conn;
@@ -63,8 +64,7 @@ struct lo_http {
 
 struct lo_conn {
     double t0;
-    char *body;
-    size_t len, cap;
+    lo_textbuf body; /* the request body, capped at max_body_bytes (api/textbuf.h) */
     int too_big;
     int responded;
     /* a dismiss waiting for its job (suspended) */
@@ -77,7 +77,7 @@ struct lo_conn {
 };
 
 static enum MHD_Result collect_arg(void *cls, enum MHD_ValueKind kind, const char *key,
-                                      const char *value)
+                                   const char *value)
 {
     lo_request *rq = cls;
     (void)kind;
@@ -88,8 +88,8 @@ static enum MHD_Result collect_arg(void *cls, enum MHD_ValueKind kind, const cha
     return MHD_YES;
 }
 
-static void log_request(lo_server *srv, const char *method, const char *url, int status,
-                           double t0, const char *owner)
+static void log_request(lo_server *srv, const char *method, const char *url, int status, double t0,
+                        const char *owner)
 {
     lo_metrics_http(srv->metrics, status);
     json_t *f = json_pack("{s:s, s:s, s:i, s:f}", "method", method, "path", url, "status", status,
@@ -329,7 +329,7 @@ static void *pump_main(void *arg)
 }
 
 static void notify_conn(void *cls, struct MHD_Connection *c, void **socket_context,
-                           enum MHD_ConnectionNotificationCode toe)
+                        enum MHD_ConnectionNotificationCode toe)
 {
     lo_http *h = cls;
     if (toe == MHD_CONNECTION_NOTIFY_STARTED) {
@@ -381,7 +381,7 @@ static void set_phase(lo_http *h, struct MHD_Connection *c, int phase)
 /* ---- the access handler ---- */
 
 static enum MHD_Result queue_problem(struct MHD_Connection *c, lo_server *srv, int code,
-                                        const char *text, lo_response *rs)
+                                     const char *text, lo_response *rs)
 {
     lo_error e;
     lo_error_set(&e, code, "", "%s", text);
@@ -397,7 +397,7 @@ static enum MHD_Result queue_problem(struct MHD_Connection *c, lo_server *srv, i
 }
 
 static enum MHD_Result queue(struct MHD_Connection *c, lo_server *srv, lo_response *rs,
-                                const char *method, const char *url, double t0)
+                             const char *method, const char *url, double t0)
 {
     struct MHD_Response *r = NULL;
     if (rs->has_file) {
@@ -458,30 +458,20 @@ static enum MHD_Result on_access(void *cls, struct MHD_Connection *c, const char
         size_t n = *upload_data_size;
         *upload_data_size = 0;
         if (cx->too_big || cx->responded) return MHD_YES;
-        if ((long)(cx->len + n) > srv->cfg.max_body_bytes) {
+        cx->body.max = (size_t)srv->cfg.max_body_bytes;
+        int rc = lo_textbuf_append(&cx->body, upload_data, n);
+        if (rc == LO_ELIMIT) {
             /* a chunked (or understated) body passed the limit: refuse it now, at the byte that
              * passed it, not after reading the rest; libmicrohttpd 0.9.75 cannot send a response
              * in the middle of a body, so the refusal is closing the connection */
             log_request(srv, method, url, 413, cx->t0, "");
             lo_log(LO_LOG_WARN, "body over the limit: connection closed",
-                   json_pack("{s:I, s:I}", "received", (json_int_t)(cx->len + n), "limit",
+                   json_pack("{s:I, s:I}", "received", (json_int_t)(cx->body.len + n), "limit",
                              (json_int_t)srv->cfg.max_body_bytes));
             cx->too_big = 1;
             return MHD_NO;
         }
-        if (cx->len + n + 1 > cx->cap) {
-            size_t cap = cx->cap ? cx->cap : 4096;
-            while (cap < cx->len + n + 1)
-                cap *= 2;
-            char *b = realloc(cx->body, cap);
-            if (!b) return MHD_NO;
-            cx->body = b;
-            cx->cap = cap;
-        }
-        memcpy(cx->body + cx->len, upload_data, n);
-        cx->len += n;
-        cx->body[cx->len] = 0;
-        return MHD_YES;
+        return rc ? MHD_NO : MHD_YES; /* LO_ENOMEM: close the connection */
     }
     if (cx->resumed) {
         /* a dismiss that waited for its job: answer with the job as it is now */
@@ -508,8 +498,8 @@ static enum MHD_Result on_access(void *cls, struct MHD_Connection *c, const char
     rq.accept = MHD_lookup_connection_value(c, MHD_HEADER_KIND, "Accept");
     rq.content_type = MHD_lookup_connection_value(c, MHD_HEADER_KIND, "Content-Type");
     rq.host = MHD_lookup_connection_value(c, MHD_HEADER_KIND, "Host");
-    rq.body = cx->body;
-    rq.body_len = cx->len;
+    rq.body = cx->body.p;
+    rq.body_len = cx->body.len;
     lo_routes_handle(srv, &rq, &rs);
     if (rs.wait_job[0]) {
         /* suspend until the job is final (the pump resumes it); no thread waits */
@@ -568,8 +558,7 @@ static enum MHD_Result on_access(void *cls, struct MHD_Connection *c, const char
                 s->sub = lo_events_subscribe_after(srv->events, s->id, after);
             else
                 s->sub = lo_events_subscribe(srv->events, s->id, 1);
-            r = MHD_create_response_from_callback(MHD_SIZE_UNKNOWN, 4096, sse_read, s,
-                                                  sse_free);
+            r = MHD_create_response_from_callback(MHD_SIZE_UNKNOWN, 4096, sse_read, s, sse_free);
             if (!r) sse_free(s);
         } else {
             pthread_mutex_lock(&h->mu);
@@ -595,7 +584,7 @@ static enum MHD_Result on_access(void *cls, struct MHD_Connection *c, const char
 }
 
 static void completed(void *cls, struct MHD_Connection *c, void **con_cls,
-                         enum MHD_RequestTerminationCode toe)
+                      enum MHD_RequestTerminationCode toe)
 {
     lo_http *h = cls;
     (void)toe;
@@ -606,7 +595,7 @@ static void completed(void *cls, struct MHD_Connection *c, void **con_cls,
             wait_unlink(h, cx);
             pthread_mutex_unlock(&h->mu);
         }
-        free(cx->body);
+        lo_textbuf_free(&cx->body);
         free(cx);
         *con_cls = NULL;
     }
@@ -648,8 +637,8 @@ int lo_http_start(lo_server *srv, lo_http **out, lo_error *err)
         (unsigned)srv->cfg.max_connections, MHD_OPTION_PER_IP_CONNECTION_LIMIT,
         (unsigned)srv->cfg.max_connections_per_ip, MHD_OPTION_CONNECTION_MEMORY_LIMIT,
         (size_t)(64 * 1024), MHD_OPTION_NOTIFY_COMPLETED, completed, h,
-        MHD_OPTION_NOTIFY_CONNECTION, notify_conn, h, MHD_OPTION_EXTERNAL_LOGGER, mhd_log,
-        NULL, MHD_OPTION_LISTENING_ADDRESS_REUSE, (unsigned)1, MHD_OPTION_END);
+        MHD_OPTION_NOTIFY_CONNECTION, notify_conn, h, MHD_OPTION_EXTERNAL_LOGGER, mhd_log, NULL,
+        MHD_OPTION_LISTENING_ADDRESS_REUSE, (unsigned)1, MHD_OPTION_END);
     if (!h->d) {
         pthread_mutex_destroy(&h->mu);
         free(h);
