@@ -48,9 +48,10 @@ landopt="$build/clients/cli/landopt"
 [[ -x "$landopt" ]] || { echo "bench_solve.sh: build landopt first ($landopt)" >&2; exit 2; }
 mkdir -p "$out"
 export LANDOPT_DATA_DIR="$here/data"
-# the default grid: the job format's settings table (api/job.c, row grid.nodes)
+# the default grid: the job format's settings table (api/job.c, row grid.nodes), as printed by
+# landopt-doc-tables (tools/doc_tables.c)
 if [[ -z "$nodes" ]]; then
-    nodes=$(sed -n 's/.*{"grid", "nodes", LO_SET_INT, OFF(nodes), \([0-9]*\),.*/\1/p' "$here/api/job.c")
+    nodes=$("$build/tools/landopt-doc-tables" job 2>/dev/null | awk -F' *[|] *' '$2 == "grid.nodes" {print $3}')
     [[ -n "$nodes" ]] || { echo "bench_solve.sh: cannot read the default grid; pass --nodes" >&2; exit 2; }
 fi
 echo "load: $(cut -d' ' -f1-3 /proc/loadavg), $(nproc) cores; $(date -u +%FT%TZ); commit $(git -C "$here" rev-parse --short HEAD)" | tee "$out/bench.tsv"
