@@ -4,6 +4,7 @@
 #
 #   bench/bench_solve.sh [--build DIR] [--nodes N] [--max-iter K] [--max-wall S] [--solver JSON]
 #                        [--hessians "limited-memory exact"] [--out DIR] [--report-only]
+#                        [--trace]
 #
 # Each solve is the baseline of the default study (`landopt study`: the bundled reference landing
 # with data/reference_landing_sigma.json, tracking + effort, the job format's default grid or
@@ -20,6 +21,13 @@
 # seconds are the figure to compare.
 # Results land in --out (default /tmp/landopt-bench-solve): jobs, results, IPOPT logs, bench.tsv;
 # --report-only prints the table again from the files of an earlier run in --out.
+# --trace runs each solve under bench/mumps_trace.c (LD_PRELOAD build/bench/libmumps_trace.so,
+# IPOPT print_level 5) and prints a second table: MUMPS factorisations per iteration (one plus
+# IPOPT's inertia corrections), the iterations whose step needed a Hessian regularisation
+# delta_w > 0 (IPOPT's lg(rg) column) and its median, restoration iterations, the ordering MUMPS
+# chose, entries in the factors (estimated by the analysis / actual), delayed pivots, flops and
+# CPU per factorisation, the factorisation rate, and the CPU of all factorisations and of all
+# solves (back-substitutions).
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 build="$here/build"
@@ -30,6 +38,7 @@ extra='{}'
 report_only=0
 hessians="limited-memory exact"
 out=/tmp/landopt-bench-solve
+trace=0
 while [[ $# -gt 0 ]]; do
     case "$1" in
     --build) build="$2"; shift 2 ;;
@@ -40,7 +49,8 @@ while [[ $# -gt 0 ]]; do
     --out) out="$2"; shift 2 ;;
     --report-only) report_only=1; shift ;;
     --hessians) hessians="$2"; shift 2 ;;
-    -h | --help) sed -n '2,26p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
+    --trace) trace=1; shift ;;
+    -h | --help) sed -n '2,34p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
     *) echo "bench_solve.sh: unknown option $1" >&2; exit 2 ;;
     esac
 done
@@ -57,11 +67,11 @@ fi
 echo "load: $(cut -d' ' -f1-3 /proc/loadavg), $(nproc) cores; $(date -u +%FT%TZ); commit $(git -C "$here" rev-parse --short HEAD)" | tee "$out/bench.tsv"
 
 job() { # NAME NODES HESSIAN
-    python3 - "$here" "$out/$1.job.json" "$2" "$3" "$max_iter" "$max_wall" "$extra" <<'PY'
+    python3 - "$here" "$out/$1.job.json" "$2" "$3" "$max_iter" "$max_wall" "$extra" "$trace" <<'PY'
 import json, sys
-here, path, nodes, hess, max_iter, max_wall, extra = sys.argv[1:8]
-solver = {"hessian_approximation": hess, "max_iter": int(max_iter),
-          "max_wall_s": float(max_wall), "print_level": 3, "print_timing_statistics": "yes"}
+here, path, nodes, hess, max_iter, max_wall, extra, trace = sys.argv[1:9]
+solver = {"hessian_approximation": hess, "max_iter": int(max_iter), "max_wall_s": float(max_wall),
+          "print_level": 5 if trace == "1" else 3, "print_timing_statistics": "yes"}
 solver.update(json.loads(extra))
 inputs = {"tracking": {"reference": "reference_landing"},
           "sigma": json.load(open(here + "/data/reference_landing_sigma.json")),
@@ -108,11 +118,26 @@ for n in "$nodes" $((2 * nodes)); do
         name="N${n}_$h"
         if [[ $report_only == 0 ]]; then
             job "$name" "$n" "$h"
-            /usr/bin/time -f "%U %S" -o "$out/$name.time" "$landopt" solve "$out/$name.job.json" \
-                -o "$out/$name.json" --quiet >"$out/$name.ipopt.log" 2>&1 || true
+            pre=""
+            [[ $trace == 1 ]] && pre="$build/bench/libmumps_trace.so"
+            LD_PRELOAD="$pre" /usr/bin/time -f "%U %S" -o "$out/$name.time" "$landopt" solve \
+                "$out/$name.job.json" -o "$out/$name.json" --quiet >"$out/$name.ipopt.log" 2>&1 || true
         fi
         report "$name"
     done
 done
+if grep -qs "^mumps_trace" "$out"/N*.ipopt.log; then
+    echo
+    printf "%-22s %5s %7s %6s %6s %5s %4s %9s %9s %7s %9s %8s %6s %8s %8s\n" solve iter fact/it \
+        reg_it lg_rg resto ord est_fill fill delayed flops/f cpu_s/f GF/s fact_s solve_s |
+        tee -a "$out/bench.tsv"
+    for n in "$nodes" $((2 * nodes)); do
+        for h in $hessians; do
+            python3 "$here/bench/mumps_trace_report.py" "$out/N${n}_$h.ipopt.log" "N${n}_$h" |
+                tee -a "$out/bench.tsv"
+        done
+    done
+    python3 "$here/bench/mumps_trace_report.py" --legend
+fi
 echo "columns: ours% = our evaluations incl. the Hessian, hess% = the Hessian alone, mumps% = IPOPT's"
 echo "StdAugSystemSolverMultiSolve (MUMPS), ipopt% = the rest; shares of the process CPU."

@@ -24,11 +24,22 @@
  * for a person (solve_diagnosis.c) sees only that stop reason and the final iterate. Out of
  * memory (MUMPS INFO(1) = -13, read back from IPOPT's error journal, or IPOPT's
  * Insufficient_Memory) is detected here.
+ *
+ * The heap during a solve (glibc): MUMPS allocates its factorisation workspace afresh at every
+ * factorisation (3 per IPOPT iteration with the inertia corrections). glibc serves a block above
+ * its mmap threshold (dynamic, at most 32 MiB) with a new mmap and unmaps it on free, so a
+ * workspace above 32 MiB (the skier's KKT system from about 100 nodes on: 53 MB at 120) is
+ * faulted in page by page at every factorisation: on 120 nodes that was 55 of 254 CPU seconds
+ * in the kernel and half the factorisation rate (bench/README.md, "Where the time goes"). So a
+ * solve runs with mmap off and no trimming (M_MMAP_MAX 0, M_TRIM_THRESHOLD INT_MAX): the
+ * workspace stays in the heap and is reused; glibc's defaults come back after the solve and
+ * malloc_trim returns the memory.
  */
 #define _GNU_SOURCE
 #include <IpStdCInterface.h>
 #include <IpoptConfig.h>
 
+#include <limits.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -36,6 +47,9 @@
 #include <sys/syscall.h>
 #include <time.h>
 #include <unistd.h>
+#ifdef __GLIBC__
+#include <malloc.h> /* mallopt, malloc_trim (solve_heap) */
+#endif
 
 #include "ipopt_adapter.h"
 #include "lo_clock.h"
@@ -270,6 +284,23 @@ static int oom_watch_end(int fd, int ipopt_status)
     return oom;
 }
 
+/* The heap of a solve (see the top): 1 before IpoptSolve, 0 after. No-op without glibc. */
+static void solve_heap(int during)
+{
+#ifdef __GLIBC__
+    if (during) {
+        mallopt(M_MMAP_MAX, 0);
+        mallopt(M_TRIM_THRESHOLD, INT_MAX);
+    } else {
+        mallopt(M_MMAP_MAX, 65536);             /* glibc's default */
+        mallopt(M_TRIM_THRESHOLD, 128 * 1024); /* glibc's default */
+        malloc_trim(0);
+    }
+#else
+    (void)during;
+#endif
+}
+
 static int set_options(IpoptProblem p, const lo_solver_options *o, int have_mult)
 {
     int bad = 0;
@@ -501,7 +532,9 @@ int lo_ocp_solve(lo_ocp *ocp, const lo_solver_options *o, const lo_ocp_guess *gu
     c.t_start = lo_mono();
     c.iter = 0;
     c.inf_pr = c.inf_du = NAN;
+    solve_heap(1);
     int st = IpoptSolve(p, z, g, &obj, res->lambda, res->zl, res->zu, &c);
+    solve_heap(0);
     res->wall_s = lo_mono() - c.t_start;
     res->cpu_s = lo_cpu() - cpu0;
     FreeIpoptProblem(p); /* closes the journal file: its lines are all written */
