@@ -40,12 +40,10 @@ static const lo_option option_table[] = {
     OPT_I(lbfgs_memory, 6, 1, 100, "",
           "IPOPT limited_memory_max_history: L-BFGS pairs (hessian_approximation "
           "limited-memory)"),
-    OPT_I(mumps_pivot_order, 3, 0, 7, "",
-          "IPOPT mumps_pivot_order: 0 AMD, 2 AMF, 3 SCOTCH, 4 PORD, 5 METIS (not in Debian's "
-          "MUMPS: SCOTCH is used), 6 QAMD, 7 auto (AMF here); SCOTCH's nested dissection halves "
-          "the delayed pivots of auto's AMF: per factorisation 0.035 against 0.047 s CPU on 60 "
-          "nodes, 0.078 against 0.119 on 120, and the cold baseline 226 against 295 iterations "
-          "(bench/README.md)"),
+    OPT_I(mumps_pivot_order, 7, 0, 7, "",
+          "IPOPT mumps_pivot_order: 0 AMD, 2 AMF, 3 SCOTCH, 4 PORD, 5 METIS, 6 QAMD, 7 auto; "
+          "per iteration of the exact-Hessian baseline METIS cost 10 % and AMD 38 % more than "
+          "auto (bench/README.md)"),
     OPT_I(mumps_mem_percent, 100, 0, 100000, "%",
           "IPOPT mumps_mem_percent: MUMPS workspace beyond its estimate; IPOPT's 1000 made 40 "
           "iterations of the cold baseline cost 12.2 s CPU (2.7 s of it system time), 100 the "
