@@ -41,9 +41,9 @@ static const lo_option option_table[] = {
           "IPOPT limited_memory_max_history: L-BFGS pairs (hessian_approximation "
           "limited-memory)"),
     OPT_I(mumps_pivot_order, 7, 0, 7, "",
-          "IPOPT mumps_pivot_order: 0 AMD, 2 AMF, 3 SCOTCH, 4 PORD, 5 METIS, 6 QAMD, 7 auto; "
-          "per iteration of the exact-Hessian baseline METIS cost 10 % and AMD 38 % more than "
-          "auto (bench/README.md)"),
+          "IPOPT mumps_pivot_order: 0 AMD, 2 AMF, 3 SCOTCH, 4 PORD, 5 METIS (not in Debian's "
+          "MUMPS: SCOTCH is used), 6 QAMD, 7 auto (AMF here); SCOTCH factorises 25-35 % "
+          "cheaper but took another, longer path on the round-4 landing (bench/README.md)"),
     OPT_I(mumps_mem_percent, 100, 0, 100000, "%",
           "IPOPT mumps_mem_percent: MUMPS workspace beyond its estimate; IPOPT's 1000 made 40 "
           "iterations of the cold baseline cost 12.2 s CPU (2.7 s of it system time), 100 the "
@@ -80,7 +80,8 @@ static const lo_option option_table[] = {
     OPT_S(hessian_approximation, "exact", "exact|limited-memory",
           "IPOPT hessian_approximation: exact, the Hessian of the Lagrangian from "
           "core/ocp_hessian.c (differences of the exact Jacobians over a colouring; the study's "
-          "cold baseline optimal in 155 iterations, 29 s CPU at the defaults, bench/README.md); "
+          "cold baseline optimal in 209 iterations, 34 s CPU at the defaults on the round-4 "
+          "landing, bench/README.md); "
           "limited-memory, L-BFGS with lbfgs_memory pairs"),
     OPT_S(hessian_fd, "forward", "forward|central",
           "differences of the exact Jacobians for the exact Hessian: forward (one evaluation "
