@@ -4,7 +4,7 @@
  *
  * The NLP is min J(z) s.t. g(z) = 0, zl <= z <= zu (ocp.h). The Hessian of the Lagrangian is
  * exact by default (lo_ocp_eval_hessian, its pattern probed at the initial guess and kept for
- * later solves of the same lo_ocp), or IPOPT's L-BFGS approximation (hessian_approximation
+ * later solves of the same lo_ocp while the node costs' weights stay zero or nonzero), or IPOPT's L-BFGS approximation (hessian_approximation
  * limited-memory; eval_h is then never called); the linear solver is MUMPS. Fixed variables (lo = hi)
  * are removed by IPOPT (fixed_variable_treatment make_parameter).
  *
@@ -477,7 +477,8 @@ int lo_ocp_solve(lo_ocp *ocp, const lo_solver_options *o, const lo_ocp_guess *gu
     if (strcmp(o->hessian_approximation, "exact") == 0) {
         lo_ocp_hess_set_fd(ocp, strcmp(o->hessian_fd, "central") ? LO_HESS_FORWARD
                                                                    : LO_HESS_CENTRAL);
-        /* the pattern is probed at the initial guess (kept for later solves of this ocp) */
+        /* the pattern is probed at the initial guess (kept for later solves of this ocp until a
+         * node cost's weight turns on or off) */
         int hn = lo_ocp_hess_prepare(ocp, z, err) ? -1 : lo_ocp_hess_nnz(ocp);
         c.hrow = hn > 0 ? malloc((size_t)hn * sizeof(int)) : NULL;
         c.hcol = hn > 0 ? malloc((size_t)hn * sizeof(int)) : NULL;

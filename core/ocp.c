@@ -513,6 +513,12 @@ int lo_ocp_set_weight(lo_ocp *o, int k, double weight, lo_error *err)
     if (!isfinite(weight) || weight < 0)
         return lo_error_set(err, LO_EINVAL, "/weights", "the weight of %s must be >= 0, not %g",
                             o->terms[k].name, weight);
+    /* a node cost's Hessian entries are in the pattern only while its weight is nonzero
+     * (ocp_hessian.c): the pattern is rebuilt at the next lo_ocp_hess_prepare */
+    if (o->terms[k].kind == TERM_NODE && (o->terms[k].weight > 0) != (weight > 0)) {
+        lo_ocp_hess_free(o->hess);
+        o->hess = NULL;
+    }
     o->terms[k].weight = weight;
     return 0;
 }

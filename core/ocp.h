@@ -155,7 +155,9 @@ int lo_ocp_add_regularization(lo_ocp *ocp, const char *name, double weight, enum
 
 int lo_ocp_nterms(const lo_ocp *ocp);
 const char *lo_ocp_term_name(const lo_ocp *ocp, int k); /* borrowed; NULL out of range */
-/* Changes a term's weight (e.g. a sweep over the ACL weight without rebuilding). */
+/* Changes a term's weight (e.g. a sweep over the ACL weight without rebuilding). A node cost
+ * whose weight turns from zero to nonzero or back drops the Hessian's pattern (built again at
+ * the next lo_ocp_hess_prepare or Hessian call): a zero-weight node cost has no entries in it. */
 int lo_ocp_set_weight(lo_ocp *ocp, int k, double weight, lo_error *err);
 
 /* --- Scaling in physical units ---
@@ -216,7 +218,8 @@ int lo_ocp_hess_set_fd(lo_ocp *ocp, enum lo_hess_fd fd);
  * the structural product alone). With z (nvar values, may be NULL) the pattern is the union of
  * the second differences seen at the collocation points of z (ocp_hessian.c explains the
  * probe, and why z should pass through every regime of the model, e.g. flight and snow
- * contact); the node costs' declared rows are added structurally. Kept until a term is added. */
+ * contact); the declared rows of the node costs with a nonzero weight are added structurally.
+ * Kept until a term is added or a node cost's weight turns on or off. */
 int lo_ocp_hess_prepare(lo_ocp *ocp, const double *z, lo_error *err);
 /* Number of structural nonzeros (lower triangle), or a negative error code (LO_ENOMEM). */
 int lo_ocp_hess_nnz(lo_ocp *ocp);

@@ -35,10 +35,12 @@
  *    if a and b are both in the Jacobian pattern of row r, so the union over rows of vars(r) x
  *    vars(r) is safe for any state; but the trunk's rows contain both legs, so it couples them
  *    (80 colours for the skier instead of 45; bench/bench_hessian.c).
- *  Node costs are always added structurally: a cost declared with lo_ocp_set_node_cost_rows
- *  gets the product of its rows' variables (J_acl: each knee's multibody row), an undeclared one
- *  the dense np x np block; the probe does not see them (F_ACL is zero while the ligament is
- *  slack). The constant objective Hessians (tracking, effort, xdot and du regularisation) are
+ *  Node costs with a nonzero weight are added structurally: a cost declared with
+ *  lo_ocp_set_node_cost_rows gets the product of its rows' variables (J_acl: each knee's
+ *  multibody row), an undeclared one the dense np x np block; the probe does not see them (F_ACL
+ *  is zero while the ligament is slack). A node cost of weight 0 (the study's baseline) adds
+ *  nothing: its entries made the KKT factors of the 60-node baseline 25 % larger for zeros
+ *  (bench/README.md); when its weight turns on the pattern is built again (lo_ocp_set_weight). The constant objective Hessians (tracking, effort, xdot and du regularisation) are
  *  diagonal in p or between u_i and u_{i-1}; every diagonal is in the pattern.
  *
  * Colouring (direct symmetric recovery, Powell and Toint 1979; the condition a star colouring
@@ -323,7 +325,7 @@ static int hess_build(lo_ocp *o, const double *z)
     const lo_sparse_pattern *pat[3] = {o->dae.jx, o->dae.jxdot, o->dae.ju};
     int off[3] = {0, nx, 2 * nx};
     struct ocp_hess *h = calloc(1, sizeof *h);
-    unsigned char *S = calloc((size_t)np * np, 1);
+    unsigned char *S = calloc((size_t)np * np, 1), *Sw = malloc((size_t)np * np);
     int *count = malloc((size_t)np * np * sizeof(int)), *mem = malloc((size_t)np * np * sizeof(int));
     int *nmem = calloc((size_t)np, sizeof(int));
     int *rowvars = malloc(((size_t)o->nf * np + 1) * sizeof(int)), *nrv = calloc((size_t)o->nf, sizeof(int));
@@ -332,7 +334,7 @@ static int hess_build(lo_ocp *o, const double *z)
     int *pidx = malloc((size_t)np * np * sizeof(int));
     int *Dm = malloc((size_t)nv * nv * sizeof(int)), *Om = malloc((size_t)nv * nv * sizeof(int));
     int rc = LO_ENOMEM;
-    if (!h || !S || !count || !mem || !nmem || !rowvars || !nrv || !deg || !order || !best ||
+    if (!h || !S || !Sw || !count || !mem || !nmem || !rowvars || !nrv || !deg || !order || !best ||
         !pidx || !Dm || !Om)
         goto out;
     h->np = np;
@@ -356,17 +358,24 @@ static int hess_build(lo_ocp *o, const double *z)
             for (int b = 0; b < nrv[r]; b++)
                 S[(size_t)vr[a] * np + vr[b]] = 1;
     }
-    /* node costs: the structural product of their declared rows, or dense */
+    /* node costs: the structural product of their declared rows, or dense. The colouring is
+     * made for all of them (S), the pattern holds those with a nonzero weight (Sw): a colouring
+     * of a pattern is one of every part of it, and the differences taken are the same whatever
+     * the weights (lo_ocp_set_weight drops the pattern when a node cost turns on or off) */
+    memcpy(Sw, S, (size_t)np * np);
     for (int k = 0; k < o->nterms; k++) {
         const ocp_term *tm = &o->terms[k];
         if (tm->kind != TERM_NODE) continue;
-        if (tm->ncost_rows == 0) memset(S, 1, (size_t)np * np);
-        for (int q = 0; q < tm->ncost_rows; q++) {
-            const int *vr = rowvars + (size_t)tm->cost_rows[q] * np;
-            int nr = nrv[tm->cost_rows[q]];
-            for (int a = 0; a < nr; a++)
-                for (int b = 0; b < nr; b++)
-                    S[(size_t)vr[a] * np + vr[b]] = 1;
+        unsigned char *dst[2] = {S, tm->weight > 0 ? Sw : NULL};
+        for (int d = 0; d < 2 && dst[d]; d++) {
+            if (tm->ncost_rows == 0) memset(dst[d], 1, (size_t)np * np);
+            for (int q = 0; q < tm->ncost_rows; q++) {
+                const int *vr = rowvars + (size_t)tm->cost_rows[q] * np;
+                int nr = nrv[tm->cost_rows[q]];
+                for (int a = 0; a < nr; a++)
+                    for (int b = 0; b < nr; b++)
+                        dst[d][(size_t)vr[a] * np + vr[b]] = 1;
+            }
         }
     }
 
@@ -393,6 +402,7 @@ static int hess_build(lo_ocp *o, const double *z)
             if (best[a] >= 0) h->col_var[h->col_start[best[a]] + fill[best[a]]++] = a;
         free(fill);
     }
+    memcpy(S, Sw, (size_t)np * np); /* from here on: the pattern */
 
     /* H_p entries: the FD pattern's lower triangle plus the full diagonal */
     h->pnnz = 0;
@@ -559,7 +569,7 @@ static int hess_build(lo_ocp *o, const double *z)
     rc = 0;
 out:
     lo_ocp_hess_free(h);
-    free(S), free(count), free(mem), free(nmem), free(rowvars), free(nrv), free(deg);
+    free(S), free(Sw), free(count), free(mem), free(nmem), free(rowvars), free(nrv), free(deg);
     free(order), free(best), free(pidx), free(Dm), free(Om);
     return rc;
 }

@@ -199,6 +199,16 @@ static void build(enum lo_ocp_scheme scheme, const double *probe_z, lo_ocp **out
     *out = o;
 }
 
+/* Sets the five weights and prepares the pattern again at probe_z (NULL: structural), as
+ * ipopt_adapter.c does before every solve: a node cost turned on or off drops the pattern. */
+static void set_weights(lo_ocp *o, const double *w, const double *probe_z)
+{
+    lo_error err;
+    for (int k = 0; k < 5; k++)
+        ASSERT_INT_EQ(lo_ocp_set_weight(o, k, w[k], &err), 0);
+    ASSERT_INT_EQ(lo_ocp_hess_prepare(o, probe_z, &err), 0);
+}
+
 static void run_scheme(enum lo_ocp_scheme scheme, int structural)
 {
     double *zp = malloc(sizeof(double) * NZ), *z = malloc(sizeof(double) * NZ);
@@ -232,22 +242,32 @@ static void run_scheme(enum lo_ocp_scheme scheme, int structural)
             xd[k] = (z[2 * NV + k] - z[NV + k]) / 0.01;
         lo_knee_acl_cost(&g_acl, 0, x, xd, NULL, &g, NULL, NULL, NULL);
         EXPECT_TRUE(g > 0);
-        /* the dynamics alone */
-        for (int k = 0; k < 5; k++)
-            lo_ocp_set_weight(o, k, 0.0, NULL);
+        const double *pz = structural ? NULL : zp;
+        const double w[5] = {1.0, 10.0, 3.0, 0.1, 1e-3}, w0[5] = {0};
+        /* the dynamics alone; the node cost of weight 0 has no entries in the pattern */
+        set_weights(o, w0, pz);
+        int nnz_off = lo_ocp_hess_nnz(o);
         snprintf(what, sizeof what, "dynamics, %s", where);
         check(o, z, 0.0, lam, what);
         /* each objective term alone */
-        const double w[5] = {1.0, 10.0, 3.0, 0.1, 1e-3};
         for (int t = 0; t < 5; t++) {
+            double wt[5];
             for (int k = 0; k < 5; k++)
-                lo_ocp_set_weight(o, k, k == t ? w[k] : 0.0, NULL);
+                wt[k] = k == t ? w[k] : 0.0;
+            set_weights(o, wt, pz);
             snprintf(what, sizeof what, "%s, %s", term_names[t], where);
             check(o, z, 1.7, zero, what);
         }
         /* everything, forward and central */
-        for (int k = 0; k < 5; k++)
-            lo_ocp_set_weight(o, k, w[k], NULL);
+        set_weights(o, w, pz);
+        int nnz_on = lo_ocp_hess_nnz(o);
+        fprintf(stderr, "   Hessian entries: %d with the node cost's weight 0, %d with it on\n",
+                nnz_off, nnz_on);
+        /* probed: the knees' rows add pairs the dynamics lack; structural: they are among them */
+        if (structural)
+            EXPECT_INT_EQ(nnz_off, nnz_on);
+        else
+            EXPECT_TRUE(nnz_off < nnz_on);
         snprintf(what, sizeof what, "all terms, %s", where);
         check(o, z, 1.7, lam, what);
         lo_ocp_hess_set_fd(o, LO_HESS_CENTRAL);
