@@ -319,7 +319,8 @@ static int set_options(IpoptProblem p, const lo_solver_options *o, int have_mult
     bad |= add_num(p, "constr_viol_tol", o->constr_viol_tol);
     bad |= add_int(p, "max_iter", o->max_iter);
     bad |= add_num(p, "max_cpu_time", o->max_cpu_s);
-    bad |= add_str(p, "mu_strategy", o->mu_strategy);
+    bad |= add_str(p, "mu_strategy",
+                   o->warm_start && have_mult ? o->warm_start_mu_strategy : o->mu_strategy);
     bad |= add_str(p, "print_timing_statistics", o->print_timing_statistics);
     bad |= add_num(p, "mu_init",
                    o->warm_start && have_mult ? fmin(o->mu_init, o->warm_start_mu_init) : o->mu_init);

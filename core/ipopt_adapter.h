@@ -60,6 +60,8 @@ typedef struct lo_solver_options {
     char hessian_approximation[LO_SOLVER_STR_MAX]; /* "exact" | "limited-memory" */
     char hessian_fd[LO_SOLVER_STR_MAX];            /* "forward" | "central" */
     char mu_strategy[LO_SOLVER_STR_MAX];        /* "monotone" | "adaptive" */
+    char warm_start_mu_strategy[LO_SOLVER_STR_MAX]; /* mu_strategy of a warm start with
+                                                     * multipliers: "monotone" | "adaptive" */
     char print_timing_statistics[LO_SOLVER_STR_MAX]; /* "no" | "yes" */
     char nlp_scaling_method[LO_SOLVER_STR_MAX]; /* "gradient-based" | "user-scaling" | "none" */
     char constraint_scaling[LO_SOLVER_STR_MAX]; /* "physical" (ocp.h, Scaling) | "none" */

@@ -87,6 +87,11 @@ static const lo_option option_table[] = {
           "differences of the exact Jacobians for the exact Hessian: forward (one evaluation "
           "per colour) or central (two, more accurate)"),
     OPT_S(mu_strategy, "adaptive", "monotone|adaptive", "IPOPT mu_strategy"),
+    OPT_S(warm_start_mu_strategy, "monotone", "monotone|adaptive",
+          "IPOPT mu_strategy of a warm start with multipliers (a later stage of a study or "
+          "sweep): IPOPT's adaptive strategy ignores mu_init, so warm_start_mu_init acts only "
+          "under monotone; the study's ACL stage took 78 iterations, 16 s CPU with monotone "
+          "against 173, 30-35 s with adaptive (bench/README.md)"),
     OPT_S(print_timing_statistics, "no", "no|yes",
           "IPOPT print_timing_statistics: with print_level >= 3, where IPOPT's time went "
           "(LinearSystemFactorization and LinearSystemBackSolve are MUMPS; bench/bench_solve.sh)"),
