@@ -72,7 +72,8 @@ static const lo_option option_table[] = {
           "of a warm start without multipliers"),
     OPT_D(warm_start_mu_init, 1e-4, 1e-12, 1e3, "",
           "IPOPT mu_init of a warm start with multipliers (the smaller of it and mu_init): a "
-          "converged neighbour's barrier level, not a cold start's"),
+          "converged neighbour's barrier level, not a cold start's; it acts only under "
+          "warm_start_mu_strategy monotone (IPOPT's adaptive strategy ignores mu_init)"),
     OPT_I(stage_warm_start, 1, 0, 1, "",
           "1: later stages of a study or sweep start from the previous stage's primal and dual "
           "solution (as warm_start 1 with its multipliers); 0: from its primal solution only, "
