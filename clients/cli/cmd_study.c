@@ -103,7 +103,8 @@ static void usage(FILE *out)
             "                    (OpenSim files: api/FORMATS.md), figures (fig*.png), and with\n"
             "                    --sweep sweep.json and sweep.csv (default: ./study)\n"
             "  --job FILE        also write the job document(s) that were run (FILE, and\n"
-            "                    FILE.sweep.json) for `landopt submit` or a batch system\n"
+            "                    FILE.sweep.json, FILE.mesh.json) for `landopt submit` or a\n"
+            "                    batch system\n"
             "  --no-plots        do not draw the figures\n"
             "  --no-mesh-check   skip the mesh check (the baseline re-solved on twice the\n"
             "                    nodes, warm-started from it; the change of the peak snow and\n"
@@ -639,6 +640,11 @@ static int run_mesh_check(const study_opts *o, const json_t *base, progress_ctx 
     }
     json_object_set_new(in, "warm_start", json_pack("{s:O}", "result", base));
     json_t *doc = json_pack("{s:s,s:o}", "process", "track", "inputs", in);
+    if (o->job_out) { /* the fine solve's job too, as --job says */
+        char path[1100];
+        snprintf(path, sizeof path, "%s.mesh.json", o->job_out);
+        if (write_json(doc, path)) fprintf(stderr, "landopt study: cannot write %s\n", path);
+    }
     snprintf(pc->stage, sizeof pc->stage, "mesh check %d nodes", 2 * n);
     json_t *res = NULL;
     int rc = run_job(doc, pc, &res);
