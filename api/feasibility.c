@@ -31,12 +31,17 @@ static const int tracked[9] = {LO_Q_TRUNK_TX, LO_Q_TRUNK_TY, LO_Q_TRUNK_TILT,
  * the paper's 6.92 BW peak; the lumped contact has LO_NSKISEG points per ski) [m]. */
 #define FEAS_PEN_BW 15.0
 
-void lo_feasibility_defaults(const lo_model *m, lo_feasibility_tol *tol)
+/* The normal force [BW] that one flat ski, evenly sunk to depth d [m], carries in m's contact. */
+static double pen_bw(const lo_model *m, double d)
 {
     const lo_model_params *p = lo_model_params_of(m);
+    return d * LO_NSKISEG * p->snow.stiffness / lo_model_params_body_weight(p);
+}
+
+void lo_feasibility_defaults(const lo_model *m, lo_feasibility_tol *tol)
+{
     tol->contact_tol = 2e-3;
-    tol->penetration_tol =
-        FEAS_PEN_BW * lo_model_params_body_weight(p) / (LO_NSKISEG * p->snow.stiffness);
+    tol->penetration_tol = FEAS_PEN_BW / pen_bw(m, 1.0);
     tol->float_tol = 5e-3;
     tol->brake_tol = 9.81;
 }
@@ -146,10 +151,11 @@ int lo_feasibility_check(lo_model *m, const lo_tracking *tr, double t0, double t
         len += snprintf(out->message + len, sizeof out->message - (size_t)len,
                         "the data put the %s ski's segment under the boot %.0f mm into the "
                         "snow at t = %.3f s, deeper than the %.0f mm at which a flat ski would "
-                        "carry 15 BW (the legs at the data's angles are longer than the hip "
+                        "carry %g BW (the legs at the data's angles are longer than the hip "
                         "height allows; lower trunk_ty there or flex the joints). ",
                         out->max_penetration_side ? "left" : "right", 1e3 * out->max_penetration,
-                        out->max_penetration_t, 1e3 * tol->penetration_tol);
+                        out->max_penetration_t, 1e3 * tol->penetration_tol,
+                        pen_bw(m, tol->penetration_tol));
     if (flo && len < (int)sizeof out->message)
         snprintf(out->message + len, sizeof out->message - (size_t)len,
                  "the data decelerate the hip by %.0f m/s^2 beyond gravity at t = %.3f s while "

@@ -66,7 +66,7 @@ static double joint_moment(const lo_derived_node *nd, int i)
  * its equipment decelerating). Paper's signs, per kg [N m/kg]. */
 static double joint_moment_static(const lo_derived_node *nd, int i)
 {
-    if (!nd->have_static || nd->k == 0) return NAN;
+    if (!nd->have_static) return NAN; /* node 0 included: it is never evaluated there */
     int c = joint_coord[i];
     return nd->tau_static[c] * lo_model_paper_moment_sign(c) / nd->body_mass;
 }
