@@ -300,7 +300,9 @@ static long vm_hwm_kb(void)
 static void test_big_result_through_files(void)
 {
     max_result = 256L << 20;
-    lo_pool *p = make_pool(1, 60, 0);
+    /* the jobs' wall limit as long as the liveness bounds below (60 s killed the referencing
+     * job, which loads the 64 MiB result, under ASan beside the parallel suite) */
+    lo_pool *p = make_pool(1, 300, 0);
     max_result = 1 << 20;
     ASSERT_TRUE(p);
     char big[LO_JOB_ID_MAX], ref[LO_JOB_ID_MAX], small[LO_JOB_ID_MAX];
