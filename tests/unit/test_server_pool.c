@@ -6,7 +6,9 @@
  * a cancel dismisses a running job through the cancel hook; the resolve hook hands a referenced
  * job's result to the child; shutdown re-queues what is still running.
  */
+#include <dirent.h>
 #include <limits.h>
+#include <pthread.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -47,8 +49,26 @@ static lo_pool *make_pool(int workers, double wall, long mem)
     return p;
 }
 
+/* The fork gate. GCC 12's AddressSanitizer has no fork handlers for its allocator (LLVM added
+ * them in version 18, llvm-project pull request 75290): a fork while another thread is inside
+ * malloc can leave the child waiting forever on a lock nobody will release. glibc's malloc, the
+ * daemon's, has such handlers. This test's own thread polls the store (which allocates) while
+ * the pool's thread forks, so its polling and submitting hold this gate, and pthread_atfork
+ * takes it around every fork of the process. The gate is only ever held in those leaf calls,
+ * never while waiting for the pool. */
+static pthread_mutex_t fork_gate = PTHREAD_MUTEX_INITIALIZER;
+static void gate_lock(void)
+{
+    pthread_mutex_lock(&fork_gate);
+}
+static void gate_unlock(void)
+{
+    pthread_mutex_unlock(&fork_gate);
+}
+
 static void submit(const char *inputs, char id[LO_JOB_ID_MAX])
 {
+    gate_lock();
     lo_job_row row;
     memset(&row, 0, sizeof row);
     lo_store_new_id(row.id);
@@ -61,14 +81,57 @@ static void submit(const char *inputs, char id[LO_JOB_ID_MAX])
     lo_store_insert(st, &row, NULL, 100, &ex, NULL);
     snprintf(id, LO_JOB_ID_MAX, "%s", row.id);
     lo_job_row_cleanup(&row);
+    gate_unlock();
 }
 
 static const char *status_of(const char *id, lo_job_row *row)
 {
     static lo_job_row tmp;
     lo_job_row *r = row ? row : &tmp;
-    if (lo_store_get(st, id, 0, r, NULL)) return "?";
-    return r->status;
+    gate_lock();
+    int rc = lo_store_get(st, id, 0, r, NULL);
+    gate_unlock();
+    return rc ? "?" : r->status;
+}
+
+/* On a wait that timed out: what each child of this process is doing (its state and kernel
+ * wait channel from /proc, and its stack from gdb where gdb is installed), so that a hang seen
+ * once in CI can be told from a slow solve without reproducing it. */
+static void dump_children(const char *why)
+{
+    fprintf(stderr, "  %s: this process's children:\n", why);
+    DIR *proc = opendir("/proc");
+    struct dirent *de;
+    while (proc && (de = readdir(proc))) {
+        int pid = atoi(de->d_name);
+        if (pid <= 0) continue;
+        char path[96], line[512];
+        snprintf(path, sizeof path, "/proc/%d/stat", pid);
+        FILE *f = fopen(path, "r");
+        if (!f) continue;
+        int ppid = 0;
+        char state = '?';
+        if (fgets(line, sizeof line, f)) {
+            const char *close_paren = strrchr(line, ')'); /* the name may hold spaces */
+            if (close_paren) sscanf(close_paren + 1, " %c %d", &state, &ppid);
+        }
+        fclose(f);
+        if (ppid != (int)getpid()) continue;
+        char wchan[128] = "";
+        snprintf(path, sizeof path, "/proc/%d/wchan", pid);
+        if ((f = fopen(path, "r"))) {
+            if (!fgets(wchan, sizeof wchan, f)) wchan[0] = 0;
+            fclose(f);
+        }
+        fprintf(stderr, "  pid %d state %c wchan %s\n", pid, state, wchan);
+        char cmd[160];
+        snprintf(cmd, sizeof cmd,
+                 "command -v gdb >/dev/null && gdb -batch -nx -p %d -ex 'thread apply all bt 30' "
+                 "2>/dev/null | grep -E '^(#|Thread)' >&2",
+                 pid);
+        if (system(cmd) != 0) fprintf(stderr, "  (no stack: gdb missing or not allowed)\n");
+    }
+    if (proc) closedir(proc);
 }
 
 /* Waits until the job is final; returns seconds waited (or -1 on timeout). */
@@ -81,6 +144,9 @@ static double wait_final(const char *id, double timeout)
             return lo_mono() - t0;
         usleep(10000);
     }
+    char why[160];
+    snprintf(why, sizeof why, "job %s still %s after %.0f s", id, status_of(id, NULL), timeout);
+    dump_children(why);
     return -1;
 }
 
@@ -307,7 +373,12 @@ static void test_big_result_through_files(void)
     ASSERT_TRUE(p);
     char big[LO_JOB_ID_MAX], ref[LO_JOB_ID_MAX], small[LO_JOB_ID_MAX];
     long hwm0 = vm_hwm_kb();
-    submit("{\"steps\": 1, \"pad_mb\": 64}", big);
+    /* 64 MiB where the memory figures are checked; under AddressSanitizer (no figures) 8 MiB,
+     * which exercises the same file path without the sanitizer's cost on 64 MiB strings */
+    const int pad_mb = LO_TEST_RLIMIT ? 64 : 8;
+    char big_inputs[64];
+    snprintf(big_inputs, sizeof big_inputs, "{\"steps\": 1, \"pad_mb\": %d}", pad_mb);
+    submit(big_inputs, big);
     lo_pool_kick(p);
     /* (300 s: a liveness bound, not the oracle; writing and re-reading 64 MiB under ASan beside
      * a parallel suite took over 60 s) */
@@ -315,13 +386,13 @@ static void test_big_result_through_files(void)
     long hwm1 = vm_hwm_kb();
     lo_job_row row;
     EXPECT_STR_EQ(status_of(big, &row), "successful");
-    fprintf(stderr, "  VmHWM %ld kB -> %ld kB with a 64 MiB result\n", hwm0, hwm1);
+    fprintf(stderr, "  VmHWM %ld kB -> %ld kB with a %d MiB result\n", hwm0, hwm1, pad_mb);
     /* (not under AddressSanitizer: its shadow memory and quarantine are not this program's) */
     if (LO_TEST_RLIMIT) EXPECT_RANGE(hwm1 - hwm0, 0, 16 * 1024); /* the old pipe buffer: 128 MiB */
     int fd = -1;
     long long bytes = 0;
     ASSERT_INT_EQ(lo_store_result_open(st, big, "json", &fd, &bytes, NULL), 0);
-    EXPECT_RANGE((double)bytes, 64.0 * 1048576, 65.0 * 1048576);
+    EXPECT_RANGE((double)bytes, pad_mb * 1048576.0, (pad_mb + 1) * 1048576.0);
     char head[64] = "";
     EXPECT_TRUE(read(fd, head, 20) == 20);
     close(fd);
@@ -344,7 +415,7 @@ static void test_big_result_through_files(void)
     ASSERT_INT_EQ(lo_store_result(st, ref, &text, NULL), 0);
     json_t *r = json_loads(text, 0, NULL);
     free(text);
-    EXPECT_INT_EQ(json_string_length(json_object_get(json_object_get(r, "warm"), "pad")), 64 << 20);
+    EXPECT_INT_EQ(json_string_length(json_object_get(json_object_get(r, "warm"), "pad")), (long)pad_mb << 20);
     json_decref(r);
     /* over max_result_bytes: failed, no result, no files left behind */
     submit("{\"steps\": 1, \"pad_mb\": 2}", small);
@@ -369,6 +440,7 @@ static void test_big_result_through_files(void)
 int main(void)
 {
     lo_log_set_level("error");
+    pthread_atfork(gate_lock, gate_unlock, gate_unlock);
     lo_store_open(":memory:", &st, NULL);
     ev = lo_events_create();
     me = lo_metrics_create();
