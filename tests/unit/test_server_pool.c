@@ -415,7 +415,8 @@ static void test_big_result_through_files(void)
     ASSERT_INT_EQ(lo_store_result(st, ref, &text, NULL), 0);
     json_t *r = json_loads(text, 0, NULL);
     free(text);
-    EXPECT_INT_EQ(json_string_length(json_object_get(json_object_get(r, "warm"), "pad")), (long)pad_mb << 20);
+    EXPECT_INT_EQ(json_string_length(json_object_get(json_object_get(r, "warm"), "pad")),
+                  (long)pad_mb << 20);
     json_decref(r);
     /* over max_result_bytes: failed, no result, no files left behind */
     submit("{\"steps\": 1, \"pad_mb\": 2}", small);
