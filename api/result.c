@@ -316,6 +316,25 @@ int lo_result_status_ok(const char *status)
     return status && (!strcmp(status, "optimal") || !strcmp(status, "acceptable"));
 }
 
+double lo_result_rmsd_over_time(const json_t *time, const json_t *a, const json_t *b)
+{
+    size_t n = json_array_size(time);
+    if (n < 2 || json_array_size(a) != n || (b && json_array_size(b) != n)) return NAN;
+    double integral = 0, duration = 0, e_prev = NAN;
+    for (size_t k = 0; k < n; k++) {
+        double e = val(a, (int)k) - (b ? val(b, (int)k) : 0.0);
+        if (k > 0 && isfinite(e) && isfinite(e_prev)) {
+            double dt = val(time, (int)k) - val(time, (int)k - 1);
+            if (isfinite(dt) && dt > 0) {
+                integral += 0.5 * dt * (e * e + e_prev * e_prev);
+                duration += dt;
+            }
+        }
+        e_prev = e;
+    }
+    return duration > 0 ? sqrt(integral / duration) : NAN;
+}
+
 int lo_result_summarize(json_t *result, lo_error *err)
 {
     const json_t *time = json_object_get(result, "time");
@@ -362,7 +381,7 @@ int lo_result_summarize(json_t *result, lo_error *err)
                 break;
             }
     }
-    /* RMSD over the nodes per coordinate that has data */
+    /* RMSD over time per coordinate that has data */
     json_t *rd = json_object(), *rm = json_object();
     const json_t *units = json_object_get(result, "units");
     const json_t *tracked = json_object_get(result, "tracked"); /* when given: RMSD of these */
@@ -373,16 +392,10 @@ int lo_result_summarize(json_t *result, lo_error *err)
         const json_t *q = series_of(result, qn), *d = series_of(result, dn);
         if (!q || !d || n == 0) continue;
         if (json_is_object(tracked) && !json_object_get(tracked, lo_coord_name(i))) continue;
-        double ss = 0;
-        int cnt = 0;
-        for (int k = 0; k < n; k++) {
-            double e = val(q, k) - val(d, k);
-            if (isfinite(e)) ss += e * e, cnt++;
-        }
-        if (!cnt) continue;
+        double r = lo_result_rmsd_over_time(time, q, d);
+        if (!isfinite(r)) continue;
         const char *u = json_string_value(json_object_get(units, qn));
         int ang = u ? !strcmp(u, "rad") : !strcmp(lo_coord_unit(i), "rad");
-        double r = sqrt(ss / cnt);
         if (ang)
             json_object_set_new(rd, lo_coord_name(i), json_real(r * 180.0 / LO_PI));
         else

@@ -67,13 +67,21 @@ int lo_result_status_ok(const char *status);
  * the first: the first node's fibre lengths and rates are tied to the dynamics by no collocation
  * interval (backward Euler constrains nodes 1..N-1), so the muscle forces and the knee loads
  * derived from them mean nothing there (LO_RESULT_PEAK_FROM). rmsd: root mean
- * square over the nodes of q/<c> - data/<c>, in deg for angles ("rmsd_deg") and m for positions
- * ("rmsd_m"), for the coordinates of the result's "tracked" object (all with data if absent). The
+ * square over time (lo_result_rmsd_over_time) of q/<c> - data/<c>, in deg for angles
+ * ("rmsd_deg") and m for positions ("rmsd_m"), for the coordinates of the result's "tracked"
+ * object (all with data if absent). The
  * touchdown the solution shows: the first time the total snow normal force exceeds
  * LO_RESULT_TOUCHDOWN_BW (linear interpolation between nodes). */
 #define LO_RESULT_TOUCHDOWN_BW 0.1
 #define LO_RESULT_PEAK_FROM    1 /* the first node a peak is looked for at */
 int lo_result_summarize(json_t *result, lo_error *err);
+
+/* Root mean square over time of a - b (b NULL: of a) for series sampled at the node times
+ * `time` [s]: sqrt(integral e^2 dt / duration) by the trapezoidal rule, intervals with a
+ * non-finite end left out of both integrals; NaN when none is left or the lengths differ. The
+ * paper's RMSDs are over its simulation time; on landopt's default grid, 4x denser through the
+ * impact, a mean over the nodes would count those 3 ms steps four times. */
+double lo_result_rmsd_over_time(const json_t *time, const json_t *a, const json_t *b);
 
 /* A trajectory read back from a result document, for warm starts and initial postures: n node
  * times and, per node, nx states (names lo_state_name: "q/<coord>", ...) and nu controls

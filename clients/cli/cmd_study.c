@@ -18,7 +18,7 @@
  * snow/total_normal_bw over all nodes but the first), "at peak ACL" is the node of the
  * baseline's right-knee peak (the paper's instant), angles in the paper's reporting convention
  * (angle/ series), moments in the paper's signs (moment/ series, N m/kg). Kinematic change between
- * the two landings: RMSD over the nodes of each angle/ series. A muscle "changed" at the peak when
+ * the two landings: RMSD over time of each angle/ series (lo_result_rmsd_over_time). A muscle "changed" at the peak when
  * its activation differs by more than MUSCLE_DELTA. The paper's values are printed for comparison
  * only; nothing here is fitted to them.
  */
@@ -385,15 +385,7 @@ static void row3(const char *what, double a, double b, const char *paper)
 /* RMSD over the nodes between one series of two results on the same grid. */
 static double rmsd(const json_t *a, const json_t *b, const char *name)
 {
-    const json_t *x = series(a, name), *y = series(b, name);
-    size_t n = json_array_size(x);
-    if (!n || n != json_array_size(y)) return NAN;
-    double s = 0;
-    for (size_t k = 0; k < n; k++) {
-        double d = at(x, (int)k) - at(y, (int)k);
-        s += d * d;
-    }
-    return sqrt(s / (double)n);
+    return lo_result_rmsd_over_time(json_object_get(a, "time"), series(a, name), series(b, name));
 }
 
 /* The paper's column of the comparison table (lo_summary_note): its section-3 numbers for the

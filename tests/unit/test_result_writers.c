@@ -139,6 +139,27 @@ static int count_char(const char *s, char c)
 /* The first node is tied to the dynamics by no collocation interval: a spike there (an
  * unconstrained fibre length's force) is not the landing's peak. `landopt study` printed its
  * peaks over nodes 1.. while the summary took node 0 too; now there is one rule (result.h). */
+/* The RMSD is over time, not over the nodes: on a grid with three dense steps where the error
+ * is, a node mean would count that stretch once per node. Hand values: nodes at 0, 0.1, 0.11,
+ * 0.12, 0.2 s, e = 0, 0, 1, 0, 0 (a 1-unit spike at 0.11 s): integral e^2 dt by trapezoids =
+ * 0.5*0.01*1 + 0.5*0.01*1 = 0.01 over 0.2 s, RMSD sqrt(0.05) = 0.2236 (the node mean: sqrt(1/5)
+ * = 0.447). A node without a value leaves out its intervals; a constant error is itself. */
+static void rmsd_is_over_time_not_nodes(void)
+{
+    json_t *t = json_pack("[f,f,f,f,f]", 0.0, 0.1, 0.11, 0.12, 0.2);
+    json_t *a = json_pack("[f,f,f,f,f]", 2.0, 2.0, 3.0, 2.0, 2.0);
+    json_t *b = json_pack("[f,f,f,f,f]", 2.0, 2.0, 2.0, 2.0, 2.0);
+    EXPECT_NEAR(lo_result_rmsd_over_time(t, a, b), sqrt(0.05), 1e-12);
+    EXPECT_NEAR(lo_result_rmsd_over_time(t, b, NULL), 2.0, 1e-12); /* of a alone */
+    json_array_set_new(a, 4, json_null()); /* no value (jansson has no NaN): 0.01 over 0.12 s */
+    EXPECT_NEAR(lo_result_rmsd_over_time(t, a, b), sqrt(0.01 / 0.12), 1e-12);
+    json_array_append_new(b, json_real(1.0)); /* lengths differ */
+    EXPECT_TRUE(isnan(lo_result_rmsd_over_time(t, a, b)));
+    json_decref(t);
+    json_decref(a);
+    json_decref(b);
+}
+
 static void summary_peaks_leave_out_the_first_node(void)
 {
     json_t *r = synthetic();
@@ -339,6 +360,7 @@ static void written_results_read_back_as_tracking_data(void)
 int main(void)
 {
     TEST_RUN(summary_finds_peaks_rmsd_and_posture);
+    TEST_RUN(rmsd_is_over_time_not_nodes);
     TEST_RUN(summary_peaks_leave_out_the_first_node);
     TEST_RUN(csv_has_a_column_per_series_and_a_units_line);
     TEST_RUN(sto_header_is_what_opensim_reads);
