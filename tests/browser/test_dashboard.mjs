@@ -124,6 +124,11 @@ try {
     assert((await count('#fig-moments .uplot')) >= 3, `moment panels ${await count('#fig-moments .uplot')}`);
     assert((await count('#fig-activations .uplot')) === 16, `activation panels ${await count('#fig-activations .uplot')}`);
     assert((await count('#fig-snow .uplot')) >= 1, 'snow panels');
+    // the quasi-static moments are drawn in their net moment's panel, not in panels of their own
+    const momentLegend = await page.$$eval('#fig-moments .u-legend .u-series .u-label', (els) => els.map((e) => e.textContent));
+    assert(momentLegend.some((l) => /quasi-static/.test(l)), `moment legends ${momentLegend}`);
+    assert((await count('#fig-moments .uplot')) === 3, `moment panels ${await count('#fig-moments .uplot')}`);
+    assert((await count('#fig-cop .uplot')) === 2, `centre-of-pressure panels ${await count('#fig-cop .uplot')}`);
     // the ACL panel has both knees in its legend
     const legend = await page.$$eval('#fig-acl .u-legend .u-series .u-label', (els) => els.map((e) => e.textContent));
     assert(legend.includes('R') && legend.includes('L'), `ACL legend ${legend}`);

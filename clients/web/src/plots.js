@@ -3,7 +3,8 @@
 // A figure is a set of panels; a panel plots one quantity over time for one or two results
 // ("runs": the baseline solid, the ACL-minimised dashed), the right side red and the left blue.
 // Series are found by name in result.series: knee_r/F_acl_bw, angle/<signal>_deg,
-// moment/<joint>_nm_per_kg, a/<muscle>, snow/<r|l|total>_<normal|tangential>_bw,
+// moment/<joint>_nm_per_kg (and its _quasistatic_ part), a/<muscle>,
+// snow/<r|l|total>_<normal|tangential>_bw, snow/<r|l>_<cop_ahead_of_ankle|knee_ahead_of_cop>_m,
 // knee_<r|l>/<Fax|Fap|Ftf|Flig|F_acl>_bw. Time is result.time [s], touchdown at 0; every
 // panel marks touchdown and the ACL window (0 .. 50 ms, the paper's J_acl interval).
 
@@ -254,14 +255,16 @@ function drawFigures(parent, runs) {
     add(makePanel(g, prettyName(key), 'angle [deg]', lines, { aclWindow: win }));
   }
 
-  // Fig.: joint moments.
-  g = section(parent, 'fig-moments', 'Joint moments', 'Net joint moments per body mass; hip extension, knee extension and ankle plantarflexion positive.');
+  // Fig.: joint moments, each net moment with its quasi-static part (moment/<joint>_<side>_
+  // quasistatic_nm_per_kg: inverse dynamics at zero accelerations, what gravity, the snow and
+  // the velocity terms ask; net minus it is the inertia of the limb and its equipment).
+  g = section(parent, 'fig-moments', 'Joint moments', 'Net joint moments per body mass; hip extension, knee extension and ankle plantarflexion positive. Thin dotted: the quasi-static part (zero accelerations: gravity, snow, velocity terms); the gap to the net moment is inertia.');
   for (const [key] of groupSeries(base, 'moment/', /_nm_per_kg$/)) {
-    add(
-      makePanel(g, prettyName(key) + ' moment', 'moment [N m/kg]',
-        sideLines(runs, (run) => groupSeries(run.result, 'moment/', /_nm_per_kg$/).get(key)),
-        { aclWindow: win }),
-    );
+    if (key.endsWith('_quasistatic')) continue;
+    const lines = sideLines(runs, (run) => groupSeries(run.result, 'moment/', /_nm_per_kg$/).get(key));
+    const qs = sideLines(runs, (run) => groupSeries(run.result, 'moment/', /_nm_per_kg$/).get(key + '_quasistatic'));
+    for (const l of qs) lines.push({ ...l, label: `${l.label} quasi-static`, color: l.color + '99', dash: [1, 3] });
+    add(makePanel(g, prettyName(key) + ' moment', 'moment [N m/kg]', lines, { aclWindow: win }));
   }
 
   // Fig.: the 16 activations, one panel per muscle and side.
@@ -289,6 +292,17 @@ function drawFigures(parent, runs) {
     add(
       makePanel(g, 'snow ' + prettyName(key), 'force [BW]',
         sideLines(runs, (run) => groupSeries(run.result, 'snow/', /_bw$/).get(key)),
+        { aclWindow: win }),
+    );
+  }
+
+  // Where each ski's snow force acts (snow/<side>_cop_ahead_of_ankle_m, _knee_ahead_of_cop_m):
+  // a centre of pressure far ahead of the ankle with the knee behind it is a flexing demand.
+  g = section(parent, 'fig-cop', 'Centre of pressure', 'Each ski\'s centre of pressure ahead of its ankle, and the knee ahead of it, along the slope [m]; empty while the ski is in the air.');
+  for (const [key] of groupSeries(base, 'snow/', /_m$/)) {
+    add(
+      makePanel(g, prettyName(key), 'distance [m]',
+        sideLines(runs, (run) => groupSeries(run.result, 'snow/', /_m$/).get(key)),
         { aclWindow: win }),
     );
   }
