@@ -15,6 +15,7 @@
  *   list [--status S]               GET /jobs?status=S&limit=N
  *   summary JOB                     GET /jobs/{id}/results: the comparison table (peak ACL
  *                                   force of both knees, snow force, RMSD) per solve
+ *   summary FILE [FILE ...]         the same table for result files on disk (no daemon)
  *
  * The daemon is --url or $LANDOPT_URL (default http://127.0.0.1:8080), the bearer token --token
  * or $LANDOPT_TOKEN. Exit codes (cli.h) are what CI pipelines branch on: 0 success; 1 the job
@@ -40,6 +41,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 
 #define REMOTE_MAX_JOB_BYTES (64L * 1024 * 1024) /* job or tracking file read limit [bytes] */
 
@@ -511,8 +513,78 @@ int lo_cmd_list(int argc, char **argv)
 
 /* ---- summary --------------------------------------------------------------------------- */
 
+/* `landopt summary FILE [FILE ...]`: the same table for result files on disk (`landopt solve
+ * -o`, the JSON files of `landopt study -o DIR`, results downloaded from the daemon), one column
+ * per file, named by its file name. A single-solve result is summarised again with this build's
+ * definitions (lo_result_summarize), so files written by an older landopt compare on today's;
+ * a study's or sweep's stored summary.stages are printed as they are. */
+static int summary_of_files(int argc, char **argv, int json_out)
+{
+    json_t *rows = json_array();
+    int code = LO_EXIT_OK;
+    for (int i = 1; i < argc && code == LO_EXIT_OK; i++) {
+        if (argv[i][0] == '-' && argv[i][1]) continue; /* --json */
+        json_t *doc = NULL;
+        lo_error err;
+        lo_error_clear(&err);
+        if (lo_file_read_json(argv[i], 1L << 30, "result file", &doc, &err)) {
+            fprintf(stderr, "landopt summary: %s\n", err.text);
+            code = LO_EXIT_INVALID;
+            break;
+        }
+        int single = !json_is_array(json_object_get(json_object_get(doc, "summary"), "stages"));
+        if (single && lo_result_summarize(doc, &err)) {
+            fprintf(stderr, "landopt summary: %s is not a landopt result (%s%s%s)\n", argv[i],
+                    err.text, *err.pointer ? " at " : "", err.pointer);
+            code = LO_EXIT_INVALID;
+        } else {
+            json_t *solves = lo_summary_solves(doc);
+            const char *slash = strrchr(argv[i], '/');
+            char base[64];
+            snprintf(base, sizeof base, "%s", slash ? slash + 1 : argv[i]);
+            char *dot = strrchr(base, '.');
+            if (dot && !strcmp(dot, ".json")) *dot = 0; /* the column: the file's name */
+            size_t k;
+            json_t *row;
+            json_array_foreach(solves, k, row)
+            {
+                if (single) json_object_set_new(row, "name", json_string(base));
+                json_array_append(rows, row);
+            }
+            json_decref(solves);
+        }
+        json_decref(doc);
+    }
+    if (code == LO_EXIT_OK) {
+        if (json_out) {
+            json_t *doc = json_pack("{s:O}", "solves", rows);
+            lo_remote_print_json(doc);
+            json_decref(doc);
+        } else {
+            lo_summary_print(stdout, rows, NULL, NULL, NULL);
+        }
+    }
+    json_decref(rows);
+    return code;
+}
+
+/* A positional argument that names a regular file: summary of files, not of a job. */
+static int names_a_file(int argc, char **argv, int *json_out)
+{
+    int file = 0;
+    *json_out = 0;
+    for (int i = 1; i < argc; i++) {
+        struct stat sb;
+        if (!strcmp(argv[i], "--json")) *json_out = 1;
+        else if (argv[i][0] != '-' && stat(argv[i], &sb) == 0 && S_ISREG(sb.st_mode)) file = 1;
+    }
+    return file;
+}
+
 int lo_cmd_summary(int argc, char **argv)
 {
+    int json_out = 0;
+    if (names_a_file(argc, argv, &json_out)) return summary_of_files(argc, argv, json_out);
     lo_remote_opts o = {0};
     const char *job = NULL;
     int code = lo_remote_job_args(
@@ -520,7 +592,9 @@ int lo_cmd_summary(int argc, char **argv)
         "Prints the comparison table of a finished job: per solve (a study's baseline\n"
         "and ACL-minimised stages, a sweep's weights) the peak ACL force of both knees\n"
         "and when, the peak snow force, iterations, solve time and tracking RMSD; for\n"
-        "two solves also the change from the first to the second.",
+        "two solves also the change from the first to the second.\n"
+        "  landopt summary FILE [FILE ...] [--json]: the same for result files (landopt\n"
+        "  solve -o, landopt study -o DIR), a column per file, summarised again.",
         &o, &job);
     if (code >= 0) return code;
     lo_http_client c;

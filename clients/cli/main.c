@@ -24,7 +24,7 @@ static const lo_cli_command commands[] = {
     {"list", "list the daemon's jobs: `list [--status S]`", lo_cmd_list},
     {"campaign", "a Monte Carlo campaign of perturbed landings, solved here: `campaign --samples N --seed S`",
      lo_cmd_campaign},
-    {"summary", "a finished job's comparison table (peak ACL force...): `summary JOB`", lo_cmd_summary},
+    {"summary", "a finished job's comparison table (peak ACL force...): `summary JOB` or `summary FILE...`", lo_cmd_summary},
 };
 static const int ncommands = (int)(sizeof commands / sizeof commands[0]);
 

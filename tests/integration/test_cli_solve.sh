@@ -150,6 +150,29 @@ for k, v in b["series"].items():
     if k.startswith("q/"):
         assert abs(a["series"][k][0] - v[0]) < 1e-9, (k, a["series"][k][0], v[0])
 PY
+# --- summary of result files (no daemon): a column per file, the JSON rows are each file's
+#     summary computed again (the stored one removed first must come back the same)
+python3 - "$T/base.json" "$T/base_nosummary.json" <<'PY'
+import json, sys
+d = json.load(open(sys.argv[1])); d.pop("summary"); json.dump(d, open(sys.argv[2], "w"))
+PY
+"$B" summary "$T/base.json" "$T/acl.json" > "$T/summary.txt" || fail "summary of two files: exit $?"
+head -1 "$T/summary.txt" | grep -q "base .*acl" || fail "summary columns: $(head -1 "$T/summary.txt")"
+grep -q "peak ACL force right" "$T/summary.txt" || fail "summary table: $(cat "$T/summary.txt")"
+"$B" summary "$T/base_nosummary.json" --json > "$T/summary.json" || fail "summary --json of a file"
+python3 - "$T/base.json" "$T/summary.json" <<'PY'
+import json, sys
+b = json.load(open(sys.argv[1]))["summary"]; row = json.load(open(sys.argv[2]))["solves"][0]
+assert row["name"] == "base_nosummary", row["name"]
+assert abs(row["peak_acl_bw"]["r"] - b["peak_acl_bw"]["r"]) < 1e-9, (row["peak_acl_bw"], b["peak_acl_bw"])  # the file has 12 digits
+assert row["rmsd_deg"].keys() == b["rmsd_deg"].keys()
+for k in b["rmsd_deg"]: assert abs(row["rmsd_deg"][k] - b["rmsd_deg"][k]) < 1e-9 * (1 + b["rmsd_deg"][k]), k
+PY
+echo '{"not": "a result"}' > "$T/junk.json"
+set +e; "$B" summary "$T/junk.json" 2> "$T/junk.err"; rc=$?; set -e
+[ $rc = 3 ] && grep -q "junk.json is not a landopt result" "$T/junk.err" \
+  || fail "summary of a non-result: exit $rc, $(cat "$T/junk.err")"
+
 set +e; "$B" solve "$T/acl.job.json" -o "$T/acl_os" --format opensim --quiet 2>/dev/null; rc=$?; set -e
 [ $rc = 0 ] || [ $rc = 1 ] || fail "minimize_acl --format opensim exited $rc"
 python3 - "$T" <<'PY'
