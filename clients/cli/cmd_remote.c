@@ -575,8 +575,10 @@ static int names_a_file(int argc, char **argv, int *json_out)
     *json_out = 0;
     for (int i = 1; i < argc; i++) {
         struct stat sb;
-        if (!strcmp(argv[i], "--json")) *json_out = 1;
-        else if (argv[i][0] != '-' && stat(argv[i], &sb) == 0 && S_ISREG(sb.st_mode)) file = 1;
+        if (!strcmp(argv[i], "--json"))
+            *json_out = 1;
+        else if (argv[i][0] != '-' && stat(argv[i], &sb) == 0 && S_ISREG(sb.st_mode))
+            file = 1;
     }
     return file;
 }
