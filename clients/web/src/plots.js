@@ -258,12 +258,17 @@ function drawFigures(parent, runs) {
   // Fig.: joint moments, each net moment with its quasi-static part (moment/<joint>_<side>_
   // quasistatic_nm_per_kg: inverse dynamics at zero accelerations, what gravity, the snow and
   // the velocity terms ask; net minus it is the inertia of the limb and its equipment).
-  g = section(parent, 'fig-moments', 'Joint moments', 'Net joint moments per body mass; hip extension, knee extension and ankle plantarflexion positive. Thin dotted: the quasi-static part (zero accelerations: gravity, snow, velocity terms); the gap to the net moment is inertia.');
-  for (const [key] of groupSeries(base, 'moment/', /_nm_per_kg$/)) {
-    if (key.endsWith('_quasistatic')) continue;
-    const lines = sideLines(runs, (run) => groupSeries(run.result, 'moment/', /_nm_per_kg$/).get(key));
-    const qs = sideLines(runs, (run) => groupSeries(run.result, 'moment/', /_nm_per_kg$/).get(key + '_quasistatic'));
-    for (const l of qs) lines.push({ ...l, label: `${l.label} quasi-static`, color: l.color + '99', dash: [1, 3] });
+  // A part of a moment (moment/<joint>_<side>_<part>_nm_per_kg) is drawn in its moment's panel.
+  const MOMENT_PARTS = { _quasistatic: ['quasi-static', [1, 3]], _ski: ['from the ski', [6, 2, 1, 2]] };
+  g = section(parent, 'fig-moments', 'Joint moments', 'Net joint moments per body mass; hip extension, knee extension and ankle plantarflexion positive. Thin dotted: the quasi-static part (zero accelerations: gravity, snow, velocity terms); thin dash-dot, where the result has it: the part the ski hands to the binding.');
+  const momentGroups = (run) => groupSeries(run.result, 'moment/', /_nm_per_kg$/);
+  for (const [key] of momentGroups({ result: base })) {
+    if (Object.keys(MOMENT_PARTS).some((p) => key.endsWith(p))) continue;
+    const lines = sideLines(runs, (run) => momentGroups(run).get(key));
+    for (const [suffix, [what, dash]] of Object.entries(MOMENT_PARTS)) {
+      for (const l of sideLines(runs, (run) => momentGroups(run).get(key + suffix)))
+        lines.push({ ...l, label: `${l.label} ${what}`, color: l.color + '99', dash });
+    }
     add(makePanel(g, prettyName(key) + ' moment', 'moment [N m/kg]', lines, { aclWindow: win }));
   }
 
