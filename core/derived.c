@@ -15,6 +15,37 @@
 #define NKNEE   5
 #define NANGLE  7
 
+/* The moment [N m, model signs] about each joint of one side of the load that the ski's free
+ * segments put on the foot body, from the two joints by which the binding holds them (ski joints
+ * 4, tail side, and 5, tip side): at joint o_i the foot exerts the force F_i on the chain
+ * (lo_model_joint_reaction: its inertia, gravity and snow forces) and the moment s_i tau_i, tau_i
+ * the joint's generalised force (net_moment) and s_i its gear sign (-1 for the tail-side joint,
+ * whose child lies on the tail side: multibody.h). The chain asks of every joint above it
+ * sum_i cross(o_i - P, F_i) + s_i tau_i, P that joint's centre; the hip, knee and ankle of the
+ * side all have gear sign +1, so this is their share in the model's signs. */
+static int ski_load_moments(lo_model *m, int side, const double *x, const double *xdot,
+                            const lo_model_outputs *out, double moment[3])
+{
+    static const int tail_side[2] = {1, 0}; /* ski joints 4 and 5 */
+    int j0 = (side ? LO_Q_SKI_L_J1 : LO_Q_SKI_R_J1) + 3;
+    int thigh = 1 + 3 * side; /* model.h's body order: trunk, then thigh, shank, foot per leg */
+    for (int a = 0; a < 3; a++)
+        moment[a] = 0.0;
+    for (int i = 0; i < 2; i++) {
+        int c = j0 + i;
+        double F[2];
+        int rc = lo_model_joint_reaction(m, c, x, xdot, F, NULL, NULL);
+        if (rc) return rc;
+        const double *o = out->body_points[c - 2][0]; /* body c - 2 is moved by coordinate c */
+        double tau = (tail_side[i] ? -1.0 : 1.0) * out->net_moment[c];
+        for (int a = 0; a < 3; a++) {
+            const double *pc = out->body_points[thigh + a][0]; /* hip, knee, ankle */
+            moment[a] += (o[0] - pc[0]) * F[1] - (o[1] - pc[1]) * F[0] + tau;
+        }
+    }
+    return 0;
+}
+
 int lo_derived_node_eval(lo_model *m, int k, const double *x, const double *xdot,
                          lo_derived_node *nd)
 {
@@ -28,6 +59,9 @@ int lo_derived_node_eval(lo_model *m, int k, const double *x, const double *xdot
     static const double zero_qdd[LO_NQ] = {0};
     nd->have_static =
         k > 0 && lo_model_inverse_dynamics(m, x, x + LO_X_QD, zero_qdd, nd->tau_static) == 0;
+    nd->have_ski = k > 0 && nd->have_outputs;
+    for (int sd = 0; sd < 2 && nd->have_ski; sd++)
+        nd->have_ski = ski_load_moments(m, sd, x, xdot, &nd->out, nd->ski_moment + 3 * sd) == 0;
     for (int sd = 0; sd < 2; sd++)
         nd->have_knee[sd] =
             k > 0 && lo_knee_eval_jac(m, (enum lo_side)sd, x, xdot, &nd->knee[sd], NULL, NULL) == 0;
@@ -69,6 +103,16 @@ static double joint_moment_static(const lo_derived_node *nd, int i)
     if (!nd->have_static) return NAN; /* node 0 included: it is never evaluated there */
     int c = joint_coord[i];
     return nd->tau_static[c] * lo_model_paper_moment_sign(c) / nd->body_mass;
+}
+
+/* The ski's share of the net joint moment: the load of its free segments on the binding taken
+ * about the joint (ski_load_moments); net minus it is what the body segments and the boot,
+ * binding and middle ski segment ask. Paper's signs, per kg [N m/kg]. */
+static double joint_moment_ski(const lo_derived_node *nd, int i)
+{
+    if (!nd->have_ski) return NAN;
+    int c = joint_coord[i];
+    return nd->ski_moment[i] * lo_model_paper_moment_sign(c) / nd->body_mass;
 }
 
 /* ------------------------------------------------------------------------------ snow forces */
@@ -205,7 +249,14 @@ static const lo_derived_info table[] = {
      "ankle plantarflexion positive (the paper's signs)"},
     {"moment/%s_quasistatic_nm_per_kg", "N m/kg", NJOINT, joint_item, joint_moment_static,
      "the part of the net joint moment that gravity, the snow's forces and the velocity terms "
-     "ask (inverse dynamics with zero accelerations); net minus it is the segments' inertia"},
+     "ask (inverse dynamics with zero accelerations); net minus it is the segments' inertia. "
+     "Through an impact both parts can be large and opposed: a ski segment stopped by the snow "
+     "is in both (its snow force here, its deceleration in the rest)"},
+    {"moment/%s_ski_nm_per_kg", "N m/kg", NJOINT, joint_item, joint_moment_ski,
+     "the part of the net joint moment that the ski hands to the binding: the load of its 8 "
+     "free segments (their snow forces, gravity and inertia together) about the joint; net "
+     "minus it is what the shank, foot, boot, binding and middle ski segment (for the hip also "
+     "the thigh) ask"},
     {"snow/%s_bw", "BW", NSNOW, snow_item, snow_force,
      "the snow's force on each ski and on both, normal and tangential to the slope"},
     {"snow/%s_m", "m", NCOP, cop_item, snow_cop,

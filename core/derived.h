@@ -10,8 +10,14 @@
  * tibiofemoral contact force, ligament drawer load, ACL force) in N and BW; the joint angles in
  * the paper's reporting convention (trunk lean to the vertical, hip and knee flexion, ankle
  * dorsiflexion positive) [deg]. Also J_acl of eq. 10 re-integrated from the nodes; and, not in
- * the paper, the quasi-static part of each joint moment (what gravity, the snow and the velocity
- * terms ask, the rest being the segments' inertia) and each ski's centre of pressure.
+ * the paper, two readings of each joint moment and each ski's centre of pressure. The
+ * quasi-static part (what gravity, the snow and the velocity terms ask, the rest being the
+ * segments' inertia) splits the moment by cause; through an impact its two parts can be large
+ * and opposed without meaning much, because a ski segment that the snow stops appears in both
+ * (the snow's force on it in the first, its deceleration in the second). The ski's part (the
+ * load the ski's free segments hand to the binding, their snow forces, gravity and inertia
+ * together, taken about the joint) splits it by body: the ski, and the rest (shank, foot, boot,
+ * binding, the ski's middle segment, for the hip the thigh too).
  *
  * Node 0: with backward Euler no collocation interval ties the first node's fibre lengths and
  * rates to the dynamics, so the forces that follow from them through the equations of motion
@@ -40,6 +46,11 @@ typedef struct lo_derived_node {
     double tau_static[LO_NQ]; /* inverse dynamics with zero accelerations: the generalised
                                  forces that balance gravity, the snow and the velocity terms
                                  alone, model signs [N, N m] */
+    int have_ski;             /* ski_moment was evaluated (k > 0, outputs finite) */
+    double ski_moment[6];     /* per joint (hip, knee, ankle right, then left): the moment about
+                                 the joint of the load the ski's 8 free segments put on the binding
+                                 (their snow forces, gravity and inertia together), model signs
+                                 [N m] */
     int have_knee[2];      /* right, left: the knee model was evaluated (k > 0) and succeeded */
     lo_knee_loads knee[2]; /* right, left */
 } lo_derived_node;

@@ -429,6 +429,12 @@ static void print_comparison(const json_t *res, const json_t *base, const json_t
     lo_summary_print(stdout, solves, "paper (baseline -> minimised)", paper_note, &pc);
     json_decref(solves);
 
+    /* the model's own first contact (api/result.h: total normal force above 0.1 BW): the
+     * times above count from the data's time 0, which it may precede */
+    printf("  first snow contact [ms]        %10.0f %12.0f   0 (its times count from it)\n",
+           summary_num(base, "touchdown_detected_s", NULL) * 1000,
+           summary_num(mini, "touchdown_detected_s", NULL) * 1000);
+
     /* posture and moments at the baseline's right-knee peak (the paper's instant) */
     int k = node_of_time(base, summary_num(base, "peak_acl_time_s", "r"));
     if (k < 0) return;
@@ -455,6 +461,9 @@ static void print_comparison(const json_t *res, const json_t *base, const json_t
             snprintf(paper, sizeof paper, "%.2f", paper_moments[sd][j]);
             row3(what, at(series(base, nm), k), at(series(mini, nm), k), paper);
         }
+    /* what the ski hands to the binding (core/derived.h): the knee moment's part from the ski */
+    row3("  of the right knee's, from the ski", at(series(base, "moment/knee_r_ski_nm_per_kg"), k),
+         at(series(mini, "moment/knee_r_ski_nm_per_kg"), k), "");
 
     /* the kinematic change between the two landings */
     static const char *const an[7] = {

@@ -48,7 +48,7 @@ static void names_are_unique_with_units(void)
     }
     fprintf(stderr, "%d rows, %d series; first %s, last %s\n", nrows, total, seen[0],
             seen[total - 1]);
-    EXPECT_INT_EQ(total, LO_NMUS + 6 + 6 + 6 + 4 + 20 + 7);
+    EXPECT_INT_EQ(total, LO_NMUS + 6 + 6 + 6 + 6 + 4 + 20 + 7);
     char small[8];
     EXPECT_INT_EQ(lo_derived_name(&t[0], 0, small, sizeof small), LO_ELIMIT);
 }
@@ -192,8 +192,90 @@ static void quasistatic_moment_is_the_zero_acceleration_part(void)
     lo_model_destroy(m);
 }
 
+/* The ski's share of the knee moment, by hand: without gravity and at rest (no velocities, no
+ * accelerations) the ski's free segments pass on to the binding exactly the snow's forces on their
+ * contact points, so the share about a joint P is -sum cross(C - P, F_C) over those points (the
+ * joint must balance the moment the snow puts on the chain), and what is left of the net knee
+ * moment is the middle contact's (the one on the foot body) alone. In motion the share differs
+ * from that (inertia), and it changes with the ski's segment masses while the rest does not. */
+static void ski_share_by_hand(void)
+{
+    lo_model_params p;
+    lo_model_params_default(&p);
+    p.gravity = 0.0;
+    lo_model *m = NULL;
+    ASSERT_INT_EQ(lo_model_create(&p, &m, NULL), 0);
+    double x[LO_NX], xdot[LO_NX] = {0};
+    for (int k = 0; k < LO_NX; k++)
+        x[k] = 0.1 * sin(1.0 + k);
+    for (int k = LO_X_QD; k < LO_X_QD + LO_NQ; k++)
+        x[k] = 0.0;
+    x[LO_Q_TRUNK_TY] = 0.95; /* skis unevenly in the snow */
+    for (int i = 0; i < LO_NMUS; i++)
+        x[LO_X_A + i] = 0.3, x[LO_X_LCE + i] = 1.0;
+    lo_derived_node nd;
+    ASSERT_INT_EQ(lo_derived_node_eval(m, 2, x, xdot, &nd), 0);
+    ASSERT_TRUE(nd.have_ski);
+    const char *names[6] = {"hip_r", "knee_r", "ankle_r", "hip_l", "knee_l", "ankle_l"};
+    const int coord[6] = {LO_Q_HIP_R, LO_Q_KNEE_R, LO_Q_ANKLE_R,
+                          LO_Q_HIP_L, LO_Q_KNEE_L, LO_Q_ANKLE_L};
+    for (int j = 0; j < 6; j++) {
+        int side = j / 3, body = 1 + 3 * side + j % 3; /* thigh, shank, foot: hip, knee, ankle */
+        const double *P = nd.out.body_points[body][0];
+        double by_hand = 0.0, middle = 0.0;
+        for (int c = 0; c < LO_NSKISEG; c++) {
+            const double *C = nd.out.contact_point[side * LO_NSKISEG + c];
+            const double *F = nd.out.contact_force[side * LO_NSKISEG + c];
+            double mo = -((C[0] - P[0]) * F[1] - (C[1] - P[1]) * F[0]);
+            if (c == LO_NSKISEG / 2)
+                middle = mo;
+            else
+                by_hand += mo;
+        }
+        char nm[96];
+        snprintf(nm, sizeof nm, "moment/%s_ski_nm_per_kg", names[j]);
+        double sign = lo_model_paper_moment_sign(coord[j]);
+        double share = value_of(&nd, nm) * p.body_mass * sign;
+        fprintf(stderr,
+                "%s at rest, no gravity: ski share %.6f N m, by hand %.6f N m; net %.6f, "
+                "middle contact %.6f N m\n",
+                names[j], share, by_hand, nd.out.net_moment[coord[j]], middle);
+        EXPECT_NEAR(share, by_hand, 1e-9 * (1 + fabs(by_hand)));
+        EXPECT_TRUE(fabs(by_hand) > 1.0);
+        if (j % 3 == 2) /* below the ankle only the foot body and the ski: net = ski + middle */
+            EXPECT_NEAR(nd.out.net_moment[coord[j]], share + middle, 1e-9 * (1 + fabs(share)));
+    }
+    /* in motion: heavier ski segments change the ski's share, not the rest of the knee moment */
+    for (int k = 0; k < LO_NX; k++)
+        xdot[k] = 0.3 * cos(2.0 + k);
+    for (int k = LO_X_QD; k < LO_X_QD + LO_NQ; k++)
+        x[k] = 0.2 * cos(0.5 + k);
+    double share[2], rest[2];
+    for (int pass = 0; pass < 2; pass++) {
+        lo_model_params q = p;
+        for (int i = 0; i < LO_NSKISEG; i++)
+            if (i != LO_NSKISEG / 2) q.ski.seg_mass[i] *= pass ? 2.0 : 1.0;
+        lo_model *mq = NULL;
+        ASSERT_INT_EQ(lo_model_create(&q, &mq, NULL), 0);
+        ASSERT_INT_EQ(lo_derived_node_eval(mq, 2, x, xdot, &nd), 0);
+        share[pass] = value_of(&nd, "moment/knee_r_ski_nm_per_kg");
+        rest[pass] = value_of(&nd, "moment/knee_r_nm_per_kg") - share[pass];
+        lo_model_destroy(mq);
+    }
+    fprintf(stderr,
+            "in motion, knee_r: ski share %.6g -> %.6g N m/kg with the free segments 2x "
+            "heavier, the rest %.6g -> %.6g\n",
+            share[0], share[1], rest[0], rest[1]);
+    EXPECT_TRUE(fabs(share[1] - share[0]) > 1e-4);
+    EXPECT_NEAR(rest[1], rest[0], 1e-9 * (1 + fabs(rest[0])));
+    ASSERT_INT_EQ(lo_derived_node_eval(m, 0, x, xdot, &nd), 0);
+    EXPECT_TRUE(isnan(value_of(&nd, "moment/knee_r_ski_nm_per_kg")));
+    lo_model_destroy(m);
+}
+
 int main(void)
 {
+    TEST_RUN(ski_share_by_hand);
     TEST_RUN(quasistatic_moment_is_the_zero_acceleration_part);
     TEST_RUN(names_are_unique_with_units);
     TEST_RUN(conventions_follow_the_model);
