@@ -4,7 +4,7 @@
 #
 #   bench/bench_solve.sh [--build DIR] [--nodes N] [--max-iter K] [--max-wall S] [--solver JSON]
 #                        [--hessians "limited-memory exact"] [--out DIR] [--report-only]
-#                        [--trace]
+#                        [--trace] [--single]
 #
 # Each solve is the baseline of the default study (`landopt study`: the bundled reference landing
 # with data/reference_landing_sigma.json, tracking + effort, the job format's default grid or
@@ -28,6 +28,9 @@
 # chose, entries in the factors (estimated by the analysis / actual), delayed pivots, flops and
 # CPU per factorisation, the factorisation rate, and the CPU of all factorisations and of all
 # solves (back-substitutions).
+# --single solves the given grid only (not twice the nodes): one setting's figure, e.g.
+# `bench/bench_solve.sh --trace --hessians exact --single --solver '{"perturb_dec_fact": 0.25}'`.
+# The working directory's ipopt.opt, if any, is read by IPOPT (options the job cannot set).
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 build="$here/build"
@@ -39,6 +42,7 @@ report_only=0
 hessians="limited-memory exact"
 out=/tmp/landopt-bench-solve
 trace=0
+single=0
 while [[ $# -gt 0 ]]; do
     case "$1" in
     --build) build="$2"; shift 2 ;;
@@ -50,7 +54,8 @@ while [[ $# -gt 0 ]]; do
     --report-only) report_only=1; shift ;;
     --hessians) hessians="$2"; shift 2 ;;
     --trace) trace=1; shift ;;
-    -h | --help) sed -n '2,34p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
+    --single) single=1; shift ;;
+    -h | --help) sed -n '2,37p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
     *) echo "bench_solve.sh: unknown option $1" >&2; exit 2 ;;
     esac
 done
@@ -113,7 +118,9 @@ PY
 
 printf "%-22s %-14s %5s %8s %8s %9s %7s %7s %7s %7s\n" solve status iter wall_s cpu_s cpu_s/it \
     ours% hess% mumps% ipopt% | tee -a "$out/bench.tsv"
-for n in "$nodes" $((2 * nodes)); do
+grids="$nodes"
+[[ $single == 1 ]] || grids="$nodes $((2 * nodes))"
+for n in $grids; do
     for h in $hessians; do
         name="N${n}_$h"
         if [[ $report_only == 0 ]]; then
@@ -131,7 +138,9 @@ if grep -qs "^mumps_trace" "$out"/N*.ipopt.log; then
     printf "%-22s %5s %7s %6s %6s %5s %4s %9s %9s %7s %9s %8s %6s %8s %8s\n" solve iter fact/it \
         reg_it lg_rg resto ord est_fill fill delayed flops/f cpu_s/f GF/s fact_s solve_s |
         tee -a "$out/bench.tsv"
-    for n in "$nodes" $((2 * nodes)); do
+    grids="$nodes"
+[[ $single == 1 ]] || grids="$nodes $((2 * nodes))"
+for n in $grids; do
         for h in $hessians; do
             python3 "$here/bench/mumps_trace_report.py" "$out/N${n}_$h.ipopt.log" "N${n}_$h" |
                 tee -a "$out/bench.tsv"

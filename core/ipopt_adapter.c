@@ -53,6 +53,10 @@
 
 #include "ipopt_adapter.h"
 #include "lo_clock.h"
+
+/* hessian_shift: a predicted shift below this is dropped (IPOPT's own delta_w starts at 1e-4,
+ * first_hessian_perturbation, and is never below 1e-20) */
+#define LO_HESS_SHIFT_MIN 1e-10
 #include "solve_diagnosis.h"
 
 const char *lo_ipopt_version(void)
@@ -68,6 +72,11 @@ typedef struct solve_ctx {
     int *jrow, *jcol;
     int hnnz;
     int *hrow, *hcol; /* exact Hessian's pattern, or NULL */
+    int ndiag;
+    int *hdiag;        /* [ndiag] entries of the Hessian's diagonal (hessian_shift) */
+    double *dscale;    /* [ndiag] the shift's factor per entry: 1, or nominal^2 (user-scaling) */
+    double shift_fact; /* hessian_shift (0: none) */
+    double shift;      /* the shift added to the diagonal at the next Hessian */
     lo_ocp_progress_fn progress;
     void *progress_ctx;
     const volatile int *cancel;
@@ -126,7 +135,11 @@ static Bool cb_h(Index n, Number *x, Bool new_x, Number obj_factor, Index m, Num
         memcpy(jcol, c->hcol, (size_t)nele * sizeof(Index));
         return TRUE;
     }
-    return ok(c, lo_ocp_eval_hessian(c->ocp, x, obj_factor, lambda, values));
+    int rc = lo_ocp_eval_hessian(c->ocp, x, obj_factor, lambda, values);
+    if (rc == 0 && c->shift > 0)
+        for (int k = 0; k < c->ndiag; k++)
+            values[c->hdiag[k]] += c->shift * c->dscale[k];
+    return ok(c, rc);
 }
 
 static Bool cb_iter(Index alg_mod, Index iter, Number obj, Number inf_pr, Number inf_du, Number mu,
@@ -138,6 +151,14 @@ static Bool cb_iter(Index alg_mod, Index iter, Number obj, Number inf_pr, Number
     c->inf_pr = inf_pr;
     c->inf_du = inf_du;
     c->obj = obj;
+    /* hessian_shift: IPOPT's delta_w of the step just taken (reg) was on top of the shift, so
+     * the next Hessian gets a fraction of both (IPOPT's own first trial, perturb_dec_fact times
+     * its last delta_w, now before its first factorisation); it fades when no correction is
+     * needed */
+    if (c->shift_fact > 0) {
+        c->shift = c->shift_fact * (c->shift + (reg > 0 ? reg : 0));
+        if (c->shift < LO_HESS_SHIFT_MIN) c->shift = 0;
+    }
     double el = lo_mono() - c->t_start;
     if (c->progress) {
         lo_ocp_progress p = {iter, obj, inf_pr, inf_du, mu, alg_mod == 1, el};
@@ -313,6 +334,7 @@ static int set_options(IpoptProblem p, const lo_solver_options *o, int have_mult
     bad |= add_int(p, "mumps_pivot_order", o->mumps_pivot_order);
     bad |= add_int(p, "mumps_mem_percent", o->mumps_mem_percent);
     bad |= add_num(p, "mumps_pivtol", o->mumps_pivot_tol);
+    bad |= add_num(p, "perturb_dec_fact", o->perturb_dec_fact);
     bad |= add_num(p, "tol", o->tol);
     bad |= add_num(p, "acceptable_tol", o->acceptable_tol);
     bad |= add_int(p, "acceptable_iter", o->acceptable_iter);
@@ -404,6 +426,39 @@ static int user_scaling(IpoptProblem p, lo_ocp *ocp, const double *z, double max
     return rc;
 }
 
+/* hessian_shift: the diagonal entries of the Hessian's pattern and the shift's factor for each:
+ * IPOPT's delta_w acts on the variables it iterates on, which user-scaling divides by their
+ * nominal sizes, so there the same shift is nominal^2 in our variables. Allocates. 0 or -1. */
+static int hess_diagonal(solve_ctx *c, const lo_ocp *ocp, const lo_solver_options *o)
+{
+    int nd = 0, nv = lo_ocp_dae(ocp)->nx + lo_ocp_dae(ocp)->nu;
+    int user = strcmp(o->nlp_scaling_method, "user-scaling") == 0;
+    const double *nom = lo_ocp_var_nominal(ocp);
+    for (int k = 0; k < c->hnnz; k++)
+        nd += c->hrow[k] == c->hcol[k];
+    c->hdiag = malloc(((size_t)nd + 1) * sizeof(int));
+    c->dscale = malloc(((size_t)nd + 1) * sizeof(double));
+    if (!c->hdiag || !c->dscale) return -1;
+    nd = 0;
+    for (int k = 0; k < c->hnnz; k++) {
+        if (c->hrow[k] != c->hcol[k]) continue;
+        double s = user ? nom[c->hrow[k] % nv] : 1.0;
+        c->hdiag[nd] = k;
+        c->dscale[nd++] = s * s;
+    }
+    c->ndiag = nd;
+    c->shift_fact = o->hessian_shift;
+    c->shift = 0;
+    return 0;
+}
+
+/* the solve's own arrays (z, g and the context's patterns) */
+static void solve_free(double *z, double *g, solve_ctx *c)
+{
+    free(z), free(g), free(c->jrow), free(c->jcol), free(c->hrow), free(c->hcol);
+    free(c->hdiag), free(c->dscale);
+}
+
 static int alloc_result(lo_ocp_result *r, const lo_ocp *ocp)
 {
     const lo_dae *d = lo_ocp_dae(ocp);
@@ -449,7 +504,7 @@ int lo_ocp_solve(lo_ocp *ocp, const lo_solver_options *o, const lo_ocp_guess *gu
     c.jrow = malloc((size_t)nnz * sizeof(int));
     c.jcol = malloc((size_t)nnz * sizeof(int));
     if (!z || !g || !c.jrow || !c.jcol || alloc_result(res, ocp)) {
-        free(z), free(g), free(c.jrow), free(c.jcol), free(c.hrow), free(c.hcol);
+        solve_free(z, g, &c);
         lo_ocp_result_cleanup(res);
         return lo_error_set(err, LO_ENOMEM, "", "out of memory for the solve");
     }
@@ -460,7 +515,7 @@ int lo_ocp_solve(lo_ocp *ocp, const lo_solver_options *o, const lo_ocp_guess *gu
             char name[LO_OCP_NAME_MAX];
             lo_ocp_var_of(ocp, k, &node, &v);
             lo_ocp_var_name(ocp, v, name, sizeof name);
-            free(z), free(g), free(c.jrow), free(c.jcol), free(c.hrow), free(c.hcol);
+            solve_free(z, g, &c);
             lo_ocp_result_cleanup(res);
             return lo_error_set(err, LO_EINVAL, "/guess",
                                 "the initial guess of %s at node %d is not finite", name, node);
@@ -484,12 +539,17 @@ int lo_ocp_solve(lo_ocp *ocp, const lo_solver_options *o, const lo_ocp_guess *gu
         c.hrow = hn > 0 ? malloc((size_t)hn * sizeof(int)) : NULL;
         c.hcol = hn > 0 ? malloc((size_t)hn * sizeof(int)) : NULL;
         if (!c.hrow || !c.hcol) {
-            free(z), free(g), free(c.jrow), free(c.jcol), free(c.hrow), free(c.hcol);
+            solve_free(z, g, &c);
             lo_ocp_result_cleanup(res);
             return lo_error_set(err, LO_ENOMEM, "", "out of memory for the Hessian");
         }
         lo_ocp_hess_structure(ocp, c.hrow, c.hcol);
         c.hnnz = hn;
+        if (o->hessian_shift > 0 && hess_diagonal(&c, ocp, o)) {
+            solve_free(z, g, &c);
+            lo_ocp_result_cleanup(res);
+            return lo_error_set(err, LO_ENOMEM, "", "out of memory for the Hessian");
+        }
     }
     c.ocp = ocp;
     c.nnz = nnz;
@@ -505,20 +565,20 @@ int lo_ocp_solve(lo_ocp *ocp, const lo_solver_options *o, const lo_ocp_guess *gu
                                gl, gu, nnz, c.hnnz, 0, cb_f, cb_g, cb_grad_f, cb_jac_g, cb_h);
     free(gl), free(gu);
     if (!p) {
-        free(z), free(g), free(c.jrow), free(c.jcol), free(c.hrow), free(c.hcol);
+        solve_free(z, g, &c);
         lo_ocp_result_cleanup(res);
         return lo_error_set(err, LO_ESOLVER, "", "IPOPT could not create the problem");
     }
     if (set_options(p, o, have_mult)) {
         FreeIpoptProblem(p);
-        free(z), free(g), free(c.jrow), free(c.jcol), free(c.hrow), free(c.hcol);
+        solve_free(z, g, &c);
         lo_ocp_result_cleanup(res);
         return lo_error_set(err, LO_ESOLVER, "", "IPOPT rejected an option");
     }
     if (strcmp(o->nlp_scaling_method, "user-scaling") == 0 &&
         user_scaling(p, ocp, z, o->nlp_scaling_max_gradient)) {
         FreeIpoptProblem(p);
-        free(z), free(g), free(c.jrow), free(c.jcol), free(c.hrow), free(c.hcol);
+        solve_free(z, g, &c);
         lo_ocp_result_cleanup(res);
         return lo_error_set(err, LO_EINVAL, "/solver/nlp_scaling_method",
                             "user-scaling: the initial guess cannot be evaluated (or out of "
@@ -574,6 +634,6 @@ int lo_ocp_solve(lo_ocp *ocp, const lo_solver_options *o, const lo_ocp_guess *gu
     }
 
     lo_solve_diagnose(res, ocp, z, g, o, stop, c.fatal_rc);
-    free(z), free(g), free(c.jrow), free(c.jcol), free(c.hrow), free(c.hcol);
+    solve_free(z, g, &c);
     return 0;
 }

@@ -43,6 +43,11 @@ typedef struct lo_solver_options {
                                         6 QAMD, 7 automatic (default) */
     int mumps_mem_percent;           /* mumps_mem_percent [%] */
     double mumps_pivot_tol;          /* mumps_pivtol: MUMPS's relative pivot threshold [-] */
+    double perturb_dec_fact;         /* IPOPT perturb_dec_fact: first trial of an inertia
+                                        correction, as a fraction of the last one [-] */
+    double hessian_shift;            /* the adapter's predicted inertia correction: the Hessian's
+                                        diagonal gets hessian_shift (last shift + IPOPT's last
+                                        delta_w); 0: none (ipopt_adapter.c) [-] */
     double bound_push;               /* bound_push [-] */
     double bound_frac;               /* bound_frac [-] */
     double mu_init;                  /* mu_init [-] */

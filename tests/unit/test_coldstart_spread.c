@@ -9,7 +9,8 @@
  * mean) over the five; and a solve is bit-repeatable: the quickest of the five run again gives
  * the same objective, peak ACL force and iteration count to the last bit. Prints every start and
  * the spreads, each knee's too (the default-grid figures are bench/bench_coldstart.sh). About 20
- * s CPU in all (12 nodes, 60-270 iterations per start).
+ * s CPU in all (12 nodes, 60-270 iterations per start). Last, seed 1 with hessian_shift 0.5 (the
+ * adapter's predicted inertia correction) must end at the same optimum within 2 % by another path.
  *
  * Measured on main's reference landing of f72f770: objectives within 0.44 %, the right knee's
  * peak (2.06-2.08 BW) within 1.1 %, the left knee's, ten times smaller (0.21-0.23 BW), within
@@ -31,11 +32,12 @@ typedef struct outcome {
     double objective, acl_r, acl_l;
 } outcome;
 
-static int solve(int seed, double amp, outcome *out)
+/* shift: solver hessian_shift (0: the default, none) */
+static int solve(int seed, double amp, double shift, outcome *out)
 {
-    json_t *doc = json_pack("{s:s,s:{s:{s:i},s:{s:f,s:i}}}", "process", "track", "inputs",
-                            "grid", "nodes", 12, "solver",
-                            "guess_perturbation", amp, "guess_seed", seed);
+    json_t *doc = json_pack("{s:s,s:{s:{s:i},s:{s:f,s:i,s:f}}}", "process", "track", "inputs",
+                            "grid", "nodes", 12, "solver", "guess_perturbation", amp,
+                            "guess_seed", seed, "hessian_shift", shift);
     lo_job *job = NULL;
     lo_error err;
     int rc = lo_job_parse(NULL, doc, NULL, &job, &err);
@@ -83,7 +85,7 @@ static void five_cold_starts_agree_within_two_percent(void)
     double obj[STARTS], ar[STARTS], al[STARTS], am[STARTS];
     for (int k = 0; k < STARTS; k++) {
         outcome o;
-        ASSERT_INT_EQ(solve(k + 1, 0.02, &o), 0);
+        ASSERT_INT_EQ(solve(k + 1, 0.02, 0.0, &o), 0);
         g_start[k] = o;
         printf("seed %d: %s, %d iterations, objective %.6f, peak ACL %.4f / %.4f BW\n", k + 1,
                o.status, o.iterations, o.objective, o.acl_r, o.acl_l);
@@ -107,7 +109,7 @@ static void a_solve_is_bit_repeatable(void)
     for (int j = 1; j < STARTS; j++)
         if (g_start[j].iterations < g_start[k].iterations) k = j;
     outcome a = g_start[k], b;
-    ASSERT_INT_EQ(solve(k + 1, 0.02, &b), 0);
+    ASSERT_INT_EQ(solve(k + 1, 0.02, 0.0, &b), 0);
     printf("seed %d twice: %d / %d iterations, objective %.17g / %.17g, peak ACL right %.17g / "
            "%.17g\n", k + 1, a.iterations, b.iterations, a.objective, b.objective, a.acl_r,
            b.acl_r);
@@ -117,9 +119,28 @@ static void a_solve_is_bit_repeatable(void)
     EXPECT_TRUE(memcmp(&a.acl_l, &b.acl_l, sizeof(double)) == 0);
 }
 
+/* hessian_shift (ipopt_adapter.c): the same start with the predicted inertia correction ends at
+ * the same optimum (within the 2 % of the spread), by another path (the shift acted) */
+static void the_predicted_shift_reaches_the_same_optimum(void)
+{
+    ASSERT_TRUE(g_have_starts);
+    outcome a = g_start[0], b;
+    ASSERT_INT_EQ(solve(1, 0.02, 0.5, &b), 0);
+    printf("seed 1, hessian_shift 0 / 0.5: %s / %s, %d / %d iterations, objective %.9f / %.9f, "
+           "peak ACL right %.5f / %.5f BW\n",
+           a.status, b.status, a.iterations, b.iterations, a.objective, b.objective, a.acl_r,
+           b.acl_r);
+    EXPECT_TRUE(!strcmp(b.status, "optimal") || !strcmp(b.status, "acceptable"));
+    EXPECT_TRUE(fabs(b.objective - a.objective) < 0.02 * a.objective);
+    EXPECT_TRUE(fabs(b.acl_r - a.acl_r) < 0.02 * a.acl_r);
+    EXPECT_TRUE(a.iterations != b.iterations ||
+                memcmp(&a.objective, &b.objective, sizeof(double)) != 0);
+}
+
 int main(void)
 {
     TEST_RUN(five_cold_starts_agree_within_two_percent);
     TEST_RUN(a_solve_is_bit_repeatable);
+    TEST_RUN(the_predicted_shift_reaches_the_same_optimum);
     return TEST_DONE();
 }
