@@ -53,15 +53,15 @@ static const lo_option option_table[] = {
           "more fill-in)"),
     OPT_D(perturb_dec_fact, 0.5, 1e-6, 0.999999, "",
           "IPOPT perturb_dec_fact: an inertia correction's first trial delta_w as a fraction of "
-          "the last one (IPOPT's 1/3); the study's cold baseline took 144 iterations, 28.9 s CPU "
+          "the last one (IPOPT's 1/3); the study's cold baseline took 144 iterations, 25.9 s CPU "
           "with 0.5 against 218, 41.4 s with 1/3 (0.25-0.9: 147-351 iterations of the track "
           "job, one start each; bench/README.md)"),
     OPT_D(hessian_shift, 0, 0, 0.999999, "",
           "the adapter's predicted inertia correction: the Hessian's diagonal gets this fraction "
           "of (the last shift + IPOPT's last delta_w), so a step's first factorisation is "
           "already regularised; 0: none, IPOPT's own correction only. 0.5 cut the "
-          "factorisations per iteration from 2.3 to 1.4 but took more iterations (222-375 "
-          "against 209-249; bench/README.md)"),
+          "factorisations per iteration from 2.3 to 1.4 but took more iterations at four of "
+          "five cold starts (bench/README.md)"),
     OPT_D(bound_push, 1e-2, 1e-12, 1.0, "", "IPOPT bound_push: push of the start from bounds"),
     OPT_D(bound_frac, 1e-2, 1e-12, 0.5, "", "IPOPT bound_frac"),
     OPT_D(mu_init, 0.1, 1e-12, 1e3, "",
@@ -92,7 +92,7 @@ static const lo_option option_table[] = {
     OPT_S(hessian_approximation, "exact", "exact|limited-memory",
           "IPOPT hessian_approximation: exact, the Hessian of the Lagrangian from "
           "core/ocp_hessian.c (differences of the exact Jacobians over a colouring; the study's "
-          "cold baseline optimal in 209 iterations, 34 s CPU at the defaults on the round-4 "
+          "cold baseline optimal in 144 iterations, 26 s CPU at the defaults on the round-4 "
           "landing, bench/README.md); "
           "limited-memory, L-BFGS with lbfgs_memory pairs"),
     OPT_S(hessian_fd, "forward", "forward|central",
