@@ -25,6 +25,15 @@
  * memory (MUMPS INFO(1) = -13, read back from IPOPT's error journal, or IPOPT's
  * Insufficient_Memory) is detected here.
  *
+ * Inertia corrections: IPOPT factorises each step's KKT matrix first with delta_w = 0, and on
+ * the skier's Hessian that has 2-20 negative pivots too many at most steps, so it factorises
+ * again with delta_w = perturb_dec_fact x its last delta_w (then x 8 until the inertia is
+ * right): 2.3 factorisations per iteration. hessian_shift (off by default) predicts the
+ * correction instead: cb_iter sees IPOPT's delta_w of the step just taken before IPOPT asks for
+ * the next Hessian, and cb_h adds hessian_shift x (last shift + that delta_w) to the diagonal,
+ * fading when no correction was needed. It cut the factorisations to 1.4 per iteration but
+ * damps the steps that needed none, and took more iterations (bench/README.md, round 5).
+ *
  * The heap during a solve (glibc): MUMPS allocates its factorisation workspace afresh at every
  * factorisation (3 per IPOPT iteration with the inertia corrections). glibc serves a block above
  * its mmap threshold (dynamic, at most 32 MiB) with a new mmap and unmaps it on free, so a
