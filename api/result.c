@@ -458,7 +458,50 @@ void lo_result_traj_cleanup(lo_result_traj *tr)
     free(tr->t);
     free(tr->x);
     free(tr->u);
+    free(tr->lambda);
+    free(tr->zl);
+    free(tr->zu);
     memset(tr, 0, sizeof *tr);
+}
+
+/* A finite array of exactly len numbers as new doubles, or NULL. */
+static double *finite_array(const json_t *a, long len)
+{
+    if (!json_is_array(a) || (long)json_array_size(a) != len || len <= 0) return NULL;
+    double *v = malloc((size_t)len * sizeof(double));
+    for (long k = 0; v && k < len; k++) {
+        v[k] = val(a, (int)k);
+        if (!isfinite(v[k])) {
+            free(v);
+            return NULL;
+        }
+    }
+    return v;
+}
+
+/* The multipliers of the stage res into out (a trajectory of n nodes), when they are there
+ * and consistent with it: nvar = n (nx + nu), every array finite and of its length. */
+static void read_multipliers(const json_t *res, lo_result_traj *out)
+{
+    const json_t *m = json_object_get(res, "multipliers");
+    const char *rows = json_string_value(json_object_get(m, "rows"));
+    long nvar = (long)json_integer_value(json_object_get(m, "nvar"));
+    long ncon = (long)json_integer_value(json_object_get(m, "ncon"));
+    if (!json_is_object(m) || !rows || nvar != (long)out->n * (out->nx + out->nu) || ncon <= 0)
+        return;
+    out->lambda = finite_array(json_object_get(m, "lambda"), ncon);
+    out->zl = finite_array(json_object_get(m, "z_L"), nvar);
+    out->zu = finite_array(json_object_get(m, "z_U"), nvar);
+    if (!out->lambda || !out->zl || !out->zu) {
+        free(out->lambda);
+        free(out->zl);
+        free(out->zu);
+        out->lambda = out->zl = out->zu = NULL;
+        return;
+    }
+    out->ncon = (int)ncon;
+    out->nvar = (int)nvar;
+    snprintf(out->rows, sizeof out->rows, "%s", rows);
 }
 
 int lo_result_read_trajectory(const json_t *result, const char *pointer, lo_result_traj *out,
@@ -526,6 +569,7 @@ int lo_result_read_trajectory(const json_t *result, const char *pointer, lo_resu
                 out->u[k * LO_NU + v - LO_NX] = d;
         }
     }
+    read_multipliers(res, out);
     return 0;
 }
 

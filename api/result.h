@@ -91,11 +91,17 @@ typedef struct lo_result_traj {
     double *t; /* [n] [s] */
     double *x; /* [n * nx] */
     double *u; /* [n * nu] */
+    /* the solve's final multipliers when the result has them ("multipliers": api/FORMATS.md),
+     * else NULL: lambda[ncon] of the constraint rows in the units `rows` names (the solver's
+     * constraint_scaling), zl, zu[nvar] of the bounds; for continuing a solution on the same grid */
+    int ncon, nvar;
+    char rows[16];
+    double *lambda, *zl, *zu;
 } lo_result_traj;
 
-/* Reads the skier's 82 states and 16 controls from result (borrowed). pointer: where the
- * result sits (for errors). Returns 0, LO_EINVAL (missing or malformed series, non-finite
- * values, times not increasing). */
+/* Reads the skier's 82 states and 16 controls from result (borrowed), and its multipliers when
+ * it has well-formed ones (none is not an error). pointer: where the result sits (for errors).
+ * Returns 0, LO_EINVAL (missing or malformed series, non-finite values, times not increasing). */
 int lo_result_read_trajectory(const json_t *result, const char *pointer, lo_result_traj *out,
                               lo_error *err);
 /* Linear interpolation of the trajectory at time t (held at the ends): x[nx], u[nu]. */

@@ -270,6 +270,10 @@ typedef struct skier_run {
     lo_knee_acl_ctx acl;
     double *gx, *gu; /* [n * nx], [n * nu] guess */
     double bw;       /* body weight [N] */
+    /* a warm start's multipliers (its result on this very grid and problem shape), for the
+     * first stage; NULL when the start has none or differs */
+    double *wlambda, *wzl, *wzu;
+    int warm_multipliers_used; /* the stage being written started from them */
 } skier_run;
 
 static void skier_cleanup(skier_run *s)
@@ -281,6 +285,24 @@ static void skier_cleanup(skier_run *s)
     free(s->data);
     free(s->gx);
     free(s->gu);
+    free(s->wlambda);
+    free(s->wzl);
+    free(s->wzu);
+}
+
+/* Takes the warm start's multipliers when the start is a solution of this job's problem: the
+ * same node times, the same NLP sizes and the same constraint-row units. */
+static void take_multipliers(skier_run *s, lo_result_traj *w)
+{
+    if (!w->lambda || w->n != s->n || w->nvar != lo_ocp_nvar(s->ocp) ||
+        w->ncon != lo_ocp_ncon(s->ocp) || strcmp(w->rows, s->job->solver.constraint_scaling))
+        return;
+    for (int k = 0; k < s->n; k++)
+        if (fabs(w->t[k] - s->t[k]) > 1e-9 * (1.0 + fabs(s->t[k]))) return;
+    s->wlambda = w->lambda;
+    s->wzl = w->zl;
+    s->wzu = w->zu;
+    w->lambda = w->zl = w->zu = NULL; /* s owns them now */
 }
 
 /* Guess from the data: q spline, qdot its derivative, a = 0.05, lce of equilibrium. */
@@ -742,6 +764,18 @@ static json_t *stage_document(skier_run *s, const lo_ocp_result *r, const char *
         json_object_set_new(lopt, lo_muscle_name(j), json_real(p->muscles[j].lceopt));
     json_object_set_new(d, "muscle_lceopt_m", lopt);
     json_object_set_new(d, "solver", solver_json(r));
+    json_object_set_new(json_object_get(d, "solver"), "warm_multipliers",
+                        json_boolean(s->warm_multipliers_used));
+    /* the final multipliers: a later job warm-started from this result on the same grid
+     * continues the converged solution instead of re-converging (issue 12) */
+    if (r->lambda && r->zl && r->zu) {
+        int nvar = lo_ocp_nvar(s->ocp), ncon = lo_ocp_ncon(s->ocp);
+        json_object_set_new(d, "multipliers",
+                            json_pack("{s:s,s:i,s:i,s:o,s:o,s:o}", "rows",
+                                      job->solver.constraint_scaling, "nvar", nvar, "ncon",
+                                      ncon, "lambda", jarray(r->lambda, ncon, 1), "z_L",
+                                      jarray(r->zl, nvar, 1), "z_U", jarray(r->zu, nvar, 1)));
+    }
     json_object_set_new(d, "diagnosis", diagnosis_json(r));
     json_object_set_new(d, "verification", ver);
     json_object_set_new(d, "data_feasibility", feasibility_json(s->model, job));
@@ -824,10 +858,12 @@ int lo_job_run(const lo_job *job, const lo_run_hooks *hooks, json_t **result, lo
                                                      : "/inputs/warm_start/job",
                      &warm, warnings, err);
     if (!rc) {
-        if (warm.n)
+        if (warm.n) {
             guess_from_traj(&s, &warm);
-        else
+            take_multipliers(&s, &warm);
+        } else {
             rc = guess_from_data(&s, err);
+        }
     }
     if (!rc && job->posture_kind == LO_SRC_Q) {
         memcpy(posture, job->posture_q, sizeof posture);
@@ -890,7 +926,14 @@ int lo_job_run(const lo_job *job, const lo_run_hooks *hooks, json_t **result, lo
             g.lambda = prev.lambda;
             g.zl = prev.zl;
             g.zu = prev.zu;
+        } else if (k == 0 && s.wlambda && (so.warm_start || so.stage_warm_start)) {
+            /* the warm start's own multipliers (its result on this grid: take_multipliers) */
+            so.warm_start = 1;
+            g.lambda = s.wlambda;
+            g.zl = s.wzl;
+            g.zu = s.wzu;
         }
+        s.warm_multipliers_used = so.warm_start && g.lambda != NULL;
         rc = lo_ocp_solve(s.ocp, &so, &g, on_iteration, &rc_, NULL, &r, err);
         lo_ocp_result_cleanup(&prev);
         if (rc) {

@@ -128,6 +128,29 @@ print("flight: %s, %d iterations, drift %.3f deg" % (d["status"], d["solver"]["i
                                                      v["max_q_drift_deg"]))
 PY
 
+# --- a result carries its multipliers: the same job warm-started from it (same grid) continues
+#     the converged solution (a few iterations, the same objective) instead of re-converging
+python3 - "$T/flight.job.json" "$T/flight2.job.json" <<'PY'
+import json, sys
+j = json.load(open(sys.argv[1])); j["inputs"]["warm_start"] = {"job": "flight"}
+json.dump(j, open(sys.argv[2], "w"))
+PY
+set +e; "$B" solve "$T/flight2.job.json" -o "$T/flight2.json" --quiet 2> "$T/flight2.err"; rc=$?; set -e
+[ $rc = 0 ] || fail "the flight job warm-started from its result exited $rc: $(tail -4 "$T/flight2.err")"
+python3 - "$T/flight.json" "$T/flight2.json" <<'PY'
+import json, sys
+a = json.load(open(sys.argv[1])); b = json.load(open(sys.argv[2]))
+m = a["multipliers"]
+assert m["rows"] == "physical" and m["nvar"] == 11 * 98 and m["ncon"] == 10 * 82, m["nvar"]
+assert len(m["lambda"]) == m["ncon"] and len(m["z_L"]) == len(m["z_U"]) == m["nvar"]
+assert a["solver"]["warm_multipliers"] is False and b["solver"]["warm_multipliers"] is True
+ia, ib = a["solver"]["iterations"], b["solver"]["iterations"]
+oa, ob = a["objective"]["total"], b["objective"]["total"]
+assert ib <= max(5, ia // 10), (ia, ib)  # continued, not re-converged
+assert abs(ob - oa) <= 1e-3 * abs(oa), (oa, ob)
+print("flight continued from its result: %d iterations after %d, objective %.6g -> %.6g" % (ib, ia, oa, ob))
+PY
+
 # --- warm start by job id, initial posture held to the baseline's
 cat > "$T/acl.job.json" <<'J'
 {"process": "minimize_acl",

@@ -320,6 +320,36 @@ static void trajectory_reads_back_and_interpolates(void)
     EXPECT_NEAR(u[5], 0.1 * (0.2 - 0.085), 1e-12);
     lo_result_traj_eval(&tr, 5.0, x, u); /* held at the end */
     EXPECT_NEAR(x[0], 0.2 + 0.2, 1e-12);
+    EXPECT_TRUE(tr.lambda == NULL && tr.zl == NULL); /* no "multipliers": none, not an error */
+    lo_result_traj_cleanup(&tr);
+    /* multipliers are read when consistent with the trajectory (nvar = n (nx + nu)), and
+     * ignored, never an error, when not: a short array, a wrong nvar */
+    int nvar = N * (LO_NX + LO_NU), ncon = (N - 1) * 82;
+    json_t *zl = json_array(), *zu = json_array(), *lam = json_array();
+    for (int k = 0; k < nvar; k++) {
+        json_array_append_new(zl, json_real(0.5 * k));
+        json_array_append_new(zu, json_real(0.25));
+    }
+    for (int k = 0; k < ncon; k++)
+        json_array_append_new(lam, json_real(-1.0 * k));
+    json_object_set_new(r, "multipliers",
+                        json_pack("{s:s,s:i,s:i,s:o,s:o,s:o}", "rows", "physical", "nvar", nvar,
+                                  "ncon", ncon, "lambda", lam, "z_L", zl, "z_U", zu));
+    ASSERT_INT_EQ(lo_result_read_trajectory(r, "/w", &tr, &err), 0);
+    ASSERT_TRUE(tr.lambda != NULL && tr.zl != NULL && tr.zu != NULL);
+    EXPECT_INT_EQ(tr.nvar, nvar);
+    EXPECT_INT_EQ(tr.ncon, ncon);
+    EXPECT_STR_EQ(tr.rows, "physical");
+    EXPECT_NEAR(tr.zl[7], 3.5, 0);
+    EXPECT_NEAR(tr.lambda[ncon - 1], -(ncon - 1.0), 0);
+    lo_result_traj_cleanup(&tr);
+    json_array_remove(json_object_get(json_object_get(r, "multipliers"), "z_U"), 0);
+    ASSERT_INT_EQ(lo_result_read_trajectory(r, "/w", &tr, &err), 0);
+    EXPECT_TRUE(tr.lambda == NULL && tr.zl == NULL && tr.zu == NULL); /* a short z_U */
+    lo_result_traj_cleanup(&tr);
+    json_object_set_new(json_object_get(r, "multipliers"), "nvar", json_integer(nvar + 1));
+    ASSERT_INT_EQ(lo_result_read_trajectory(r, "/w", &tr, &err), 0);
+    EXPECT_TRUE(tr.lambda == NULL); /* nvar not the trajectory's */
     lo_result_traj_cleanup(&tr);
     json_object_del(json_object_get(r, "series"), "lce/vasti_l");
     EXPECT_INT_EQ(lo_result_read_trajectory(r, "/w", &tr, &err), LO_EINVAL);
