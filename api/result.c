@@ -485,9 +485,11 @@ static void read_multipliers(const json_t *res, lo_result_traj *out)
 {
     const json_t *m = json_object_get(res, "multipliers");
     const char *rows = json_string_value(json_object_get(m, "rows"));
+    const char *scheme = json_string_value(json_object_get(m, "scheme"));
     long nvar = (long)json_integer_value(json_object_get(m, "nvar"));
     long ncon = (long)json_integer_value(json_object_get(m, "ncon"));
-    if (!json_is_object(m) || !rows || nvar != (long)out->n * (out->nx + out->nu) || ncon <= 0)
+    if (!json_is_object(m) || !rows || !scheme || nvar != (long)out->n * (out->nx + out->nu) ||
+        ncon <= 0)
         return;
     out->lambda = finite_array(json_object_get(m, "lambda"), ncon);
     out->zl = finite_array(json_object_get(m, "z_L"), nvar);
@@ -502,6 +504,7 @@ static void read_multipliers(const json_t *res, lo_result_traj *out)
     out->ncon = (int)ncon;
     out->nvar = (int)nvar;
     snprintf(out->rows, sizeof out->rows, "%s", rows);
+    snprintf(out->scheme, sizeof out->scheme, "%s", scheme);
 }
 
 int lo_result_read_trajectory(const json_t *result, const char *pointer, lo_result_traj *out,

@@ -93,9 +93,10 @@ typedef struct lo_result_traj {
     double *u; /* [n * nu] */
     /* the solve's final multipliers when the result has them ("multipliers": api/FORMATS.md),
      * else NULL: lambda[ncon] of the constraint rows in the units `rows` names (the solver's
-     * constraint_scaling), zl, zu[nvar] of the bounds; for continuing a solution on the same grid */
+     * constraint_scaling), zl, zu[nvar] of the bounds, of the collocation `scheme`; for
+     * continuing a solution on the same grid */
     int ncon, nvar;
-    char rows[16];
+    char rows[16], scheme[24];
     double *lambda, *zl, *zu;
 } lo_result_traj;
 

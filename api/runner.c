@@ -290,12 +290,19 @@ static void skier_cleanup(skier_run *s)
     free(s->wzu);
 }
 
+/* The collocation scheme's name in results (provenance.grid.scheme, multipliers.scheme). */
+static const char *scheme_name(const lo_job *job)
+{
+    return job->s.scheme ? "midpoint" : "backward_euler";
+}
+
 /* Takes the warm start's multipliers when the start is a solution of this job's problem: the
- * same node times, the same NLP sizes and the same constraint-row units. */
+ * same node times and scheme, the same NLP sizes and the same constraint-row units. */
 static void take_multipliers(skier_run *s, lo_result_traj *w)
 {
     if (!w->lambda || w->n != s->n || w->nvar != lo_ocp_nvar(s->ocp) ||
-        w->ncon != lo_ocp_ncon(s->ocp) || strcmp(w->rows, s->job->solver.constraint_scaling))
+        w->ncon != lo_ocp_ncon(s->ocp) || strcmp(w->rows, s->job->solver.constraint_scaling) ||
+        strcmp(w->scheme, scheme_name(s->job)))
         return;
     for (int k = 0; k < s->n; k++)
         if (fabs(w->t[k] - s->t[k]) > 1e-9 * (1.0 + fabs(s->t[k]))) return;
@@ -380,7 +387,7 @@ static void check_start(const skier_run *s, const json_t *doc, const char *point
     double t1 = json_number_value(json_object_get(g, "t1"));
     long nodes = (long)json_integer_value(json_object_get(g, "nodes"));
     const char *sc = json_string_value(json_object_get(g, "scheme"));
-    const char *own_sc = js->scheme ? "midpoint" : "backward_euler";
+    const char *own_sc = scheme_name(s->job);
     double tr = json_number_value(json_object_get(g, "touchdown_refine"));
     if (t0 > js->t0 + 1e-9 || t1 < js->t1 - 1e-9)
         warn_start(
@@ -733,7 +740,7 @@ static json_t *stage_document(skier_run *s, const lo_ocp_result *r, const char *
                              lo_version(), "ipopt", lo_ipopt_version(), "model_hash", mh,
                              "model_file", lo_job_model_file(), "data_hash", dh, "data_origin",
                              job->tracking->origin, "grid", "t0", job->s.t0, "t1", job->s.t1,
-                             "nodes", n, "scheme", job->s.scheme ? "midpoint" : "backward_euler",
+                             "nodes", n, "scheme", scheme_name(job),
                              "touchdown_refine", job->s.touchdown_refine, "options",
                              job->options ? job->options : json_null(), "estimates", est);
 
@@ -771,10 +778,11 @@ static json_t *stage_document(skier_run *s, const lo_ocp_result *r, const char *
     if (r->lambda && r->zl && r->zu) {
         int nvar = lo_ocp_nvar(s->ocp), ncon = lo_ocp_ncon(s->ocp);
         json_object_set_new(d, "multipliers",
-                            json_pack("{s:s,s:i,s:i,s:o,s:o,s:o}", "rows",
-                                      job->solver.constraint_scaling, "nvar", nvar, "ncon",
-                                      ncon, "lambda", jarray(r->lambda, ncon, 1), "z_L",
-                                      jarray(r->zl, nvar, 1), "z_U", jarray(r->zu, nvar, 1)));
+                            json_pack("{s:s,s:s,s:i,s:i,s:o,s:o,s:o}", "rows",
+                                      job->solver.constraint_scaling, "scheme",
+                                      scheme_name(job), "nvar", nvar, "ncon", ncon, "lambda",
+                                      jarray(r->lambda, ncon, 1), "z_L", jarray(r->zl, nvar, 1),
+                                      "z_U", jarray(r->zu, nvar, 1)));
     }
     json_object_set_new(d, "diagnosis", diagnosis_json(r));
     json_object_set_new(d, "verification", ver);

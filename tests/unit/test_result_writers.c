@@ -333,13 +333,15 @@ static void trajectory_reads_back_and_interpolates(void)
     for (int k = 0; k < ncon; k++)
         json_array_append_new(lam, json_real(-1.0 * k));
     json_object_set_new(r, "multipliers",
-                        json_pack("{s:s,s:i,s:i,s:o,s:o,s:o}", "rows", "physical", "nvar", nvar,
-                                  "ncon", ncon, "lambda", lam, "z_L", zl, "z_U", zu));
+                        json_pack("{s:s,s:s,s:i,s:i,s:o,s:o,s:o}", "rows", "physical",
+                                  "scheme", "backward_euler", "nvar", nvar, "ncon", ncon,
+                                  "lambda", lam, "z_L", zl, "z_U", zu));
     ASSERT_INT_EQ(lo_result_read_trajectory(r, "/w", &tr, &err), 0);
     ASSERT_TRUE(tr.lambda != NULL && tr.zl != NULL && tr.zu != NULL);
     EXPECT_INT_EQ(tr.nvar, nvar);
     EXPECT_INT_EQ(tr.ncon, ncon);
     EXPECT_STR_EQ(tr.rows, "physical");
+    EXPECT_STR_EQ(tr.scheme, "backward_euler");
     EXPECT_NEAR(tr.zl[7], 3.5, 0);
     EXPECT_NEAR(tr.lambda[ncon - 1], -(ncon - 1.0), 0);
     lo_result_traj_cleanup(&tr);
