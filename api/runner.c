@@ -923,25 +923,22 @@ int lo_job_run(const lo_job *job, const lo_run_hooks *hooks, json_t **result, lo
                 if ((rc = fix_posture(&s, posture, err))) break;
             }
         }
-        /* the previous stage's multipliers too, when the job asks for IPOPT warm starts (same
-         * problem shape: only a weight and the fixed posture differ) */
+        /* multipliers too, when the job asks for IPOPT warm starts: a later stage takes the
+         * previous stage's (same problem shape: only a weight and the fixed posture differ),
+         * the first the warm start's own (its result on this grid: take_multipliers) */
         lo_ocp_result prev = r;
         memset(&r, 0, sizeof r);
         lo_ocp_guess g = {s.gx, s.gu, NULL, NULL, NULL};
         lo_solver_options so = job->solver;
-        if (k > 0 && (so.warm_start || so.stage_warm_start) && prev.lambda && prev.zl && prev.zu) {
+        lo_ocp_guess m = k > 0 ? (lo_ocp_guess){NULL, NULL, prev.lambda, prev.zl, prev.zu}
+                               : (lo_ocp_guess){NULL, NULL, s.wlambda, s.wzl, s.wzu};
+        if ((so.warm_start || so.stage_warm_start) && m.lambda && m.zl && m.zu) {
             so.warm_start = 1;
-            g.lambda = prev.lambda;
-            g.zl = prev.zl;
-            g.zu = prev.zu;
-        } else if (k == 0 && s.wlambda && (so.warm_start || so.stage_warm_start)) {
-            /* the warm start's own multipliers (its result on this grid: take_multipliers) */
-            so.warm_start = 1;
-            g.lambda = s.wlambda;
-            g.zl = s.wzl;
-            g.zu = s.wzu;
+            g.lambda = m.lambda;
+            g.zl = m.zl;
+            g.zu = m.zu;
         }
-        s.warm_multipliers_used = so.warm_start && g.lambda != NULL;
+        s.warm_multipliers_used = g.lambda != NULL;
         rc = lo_ocp_solve(s.ocp, &so, &g, on_iteration, &rc_, NULL, &r, err);
         lo_ocp_result_cleanup(&prev);
         if (rc) {
