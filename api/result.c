@@ -183,7 +183,9 @@ int lo_result_emit_stage(const json_t *result, int format, const char *stage, ch
     if (!json_is_object(result))
         return lo_error_set(err, LO_EINVAL, "", "a result document is a JSON object");
     if (format == LO_FMT_JSON) {
-        char *s = json_dumps(result, JSON_INDENT(1) | JSON_REAL_PRECISION(12));
+        /* 17 significant digits: every double reads back as itself (the daemon's store keeps
+         * jansson's full precision too), so a warm start from a file starts at the solution */
+        char *s = json_dumps(result, JSON_INDENT(1) | JSON_REAL_PRECISION(17));
         if (!s) return lo_error_set(err, LO_ENOMEM, "", "out of memory");
         *len = strlen(s);
         *text = s;

@@ -2,8 +2,8 @@
  * test_result_writers.c: the result document's writers (CSV columns = series with a units line,
  * the OpenSim states header and the motion file's degrees, multi-stage prefixes; the OpenSim
  * files' reader rules are tests/unit/test_opensim_files.c), the summary on a
- * synthetic result with known peaks, RMSD and posture, and the trajectory read-back used by warm
- * starts.
+ * synthetic result with known peaks, RMSD and posture, the trajectory read-back used by warm
+ * starts, and the JSON writer's exact round trip of doubles.
  */
 #include <math.h>
 #include <stdio.h>
@@ -389,6 +389,37 @@ static void written_results_read_back_as_tracking_data(void)
     json_decref(r);
 }
 
+/* The JSON writer keeps every double: a result read back is the result written, so a warm start
+ * from a file starts where the solve ended (with 12 digits the study's ACL stage from the
+ * baseline's file took 115 iterations against 98 in-process; round 6, README). */
+static void json_numbers_read_back_exactly(void)
+{
+    json_t *r = synthetic();
+    const double awkward[] = {0.1 + 0.2, 1.0 / 3.0, -2.718281828459045e-7, 6.02214076e23,
+                              4.9406564584124654e-324, 0.30000000000000004};
+    json_t *a = json_array();
+    for (size_t k = 0; k < sizeof awkward / sizeof awkward[0]; k++)
+        json_array_append_new(a, json_real(awkward[k]));
+    json_object_set_new(r, "awkward", a);
+    char *text;
+    size_t len;
+    ASSERT_INT_EQ(lo_result_emit(r, LO_FMT_JSON, &text, &len, NULL), 0);
+    json_t *back = json_loadb(text, len, 0, NULL);
+    free(text);
+    ASSERT_TRUE(back != NULL);
+    const json_t *b = json_object_get(back, "awkward");
+    for (size_t k = 0; k < sizeof awkward / sizeof awkward[0]; k++) {
+        double v = json_real_value(json_array_get(b, k));
+        if (v != awkward[k]) fprintf(stderr, "  written %.17g, read %.17g\n", awkward[k], v);
+        EXPECT_TRUE(v == awkward[k]);
+    }
+    const json_t *t0 = json_array_get(json_object_get(r, "time"), 3);
+    const json_t *t1 = json_array_get(json_object_get(back, "time"), 3);
+    EXPECT_TRUE(json_real_value(t0) == json_real_value(t1)); /* -0.1 + 0.03 * 3 */
+    json_decref(back);
+    json_decref(r);
+}
+
 int main(void)
 {
     TEST_RUN(summary_finds_peaks_rmsd_and_posture);
@@ -399,5 +430,6 @@ int main(void)
     TEST_RUN(stages_get_prefixed_columns_and_bad_documents_are_refused);
     TEST_RUN(trajectory_reads_back_and_interpolates);
     TEST_RUN(written_results_read_back_as_tracking_data);
+    TEST_RUN(json_numbers_read_back_exactly);
     return TEST_DONE();
 }
