@@ -79,6 +79,71 @@ def snow_force(P, y, vx, vy):
     return (-P["snow.mu"] * fy * math.tanh(vx / P["snow.v0"]), fy)
 
 
+def geometry(P):
+    """The sub-tree's constants from the parameters: body mass, gravity in the slope frame, ski
+    segment length and masses, the thigh and shank lengths, the shank and the lumped foot body
+    (foot, boot, binding, middle ski segment) as (mass, inertia, cm in the body frame)."""
+    bm = P["body.mass"]
+    sm, sl = bm / 75.0, P["body.height"] / 1.8  # gait2d's scaling rules (model_params.c)
+    g = P["environment.gravity"]
+    G = (g * math.sin(P["environment.slope"]), -g * math.cos(P["environment.slope"]))
+    L = P["ski.length"] / 9
+    segm = P["ski.segment_mass"]
+    cx, by, cy = P["ski.center_x"], P["ski.base_y"], P["ski.cm_y"]
+    shank = (P["segments.shank.mass"] * sm, P["segments.shank.inertia"] * sm * sl * sl,
+             tuple(c * sl for c in P["segments.shank.cm"]))
+    parts = [(P["segments.foot.mass"] * sm, P["segments.foot.inertia"] * sm * sl * sl,
+              tuple(c * sl for c in P["segments.foot.cm"])),
+             (P["boot.mass"], P["boot.inertia"], tuple(P["boot.cm"])),
+             (P["binding.mass"], P["binding.inertia"], tuple(P["binding.cm"])),
+             (segm[4], segm[4] * L * L / 12, (cx, by + cy))]
+    M = sum(p[0] for p in parts)
+    C = tuple(sum(p[0] * p[2][i] for p in parts) / M for i in (0, 1))
+    J = sum(p[1] + p[0] * ((p[2][0] - C[0]) ** 2 + (p[2][1] - C[1]) ** 2) for p in parts)
+    return {"bm": bm, "g": g, "G": G, "L": L, "segm": segm, "cx": cx, "by": by, "cy": cy,
+            "L_th": P["segments.thigh.length"] * sl, "L_sh": P["segments.shank.length"] * sl,
+            "shank": shank, "foot": (M, J, C)}
+
+
+def walk(geo, S, T, k, sd):
+    """The sub-tree below the knee of side sd at node k (k >= 1): the knee and ankle as (p, v, a),
+    the shank and foot angles, the bodies [(name, mass, inertia, cm (p, v, a), alpha)] and the snow
+    contact points [(p, v, a)], the middle one (under the boot) first."""
+    L, cx, by, cy, segm = geo["L"], geo["cx"], geo["by"], geo["cy"], geo["segm"]
+    h = T[k] - T[k - 1]
+    q = lambda c: S["q/" + c][k]
+    qd = lambda c: S["qdot/" + c][k]
+    qdd = lambda c: (S["qdot/" + c][k] - S["qdot/" + c][k - 1]) / h
+    hip = ((q("trunk_tx"), q("trunk_ty")), (qd("trunk_tx"), qd("trunk_ty")),
+           (qdd("trunk_tx"), qdd("trunk_ty")))
+    th = q("trunk_tilt") + q("hip_flexion_" + sd)
+    w = qd("trunk_tilt") + qd("hip_flexion_" + sd)
+    al = qdd("trunk_tilt") + qdd("hip_flexion_" + sd)
+    knee = carry(hip, th, w, al, (0, -geo["L_th"]))
+    ths, ws, als = (th + q("knee_angle_" + sd), w + qd("knee_angle_" + sd),
+                    al + qdd("knee_angle_" + sd))
+    ankle = carry(knee, ths, ws, als, (0, -geo["L_sh"]))
+    thf, wf, alf = (ths + q("ankle_angle_" + sd), ws + qd("ankle_angle_" + sd),
+                    als + qdd("ankle_angle_" + sd))
+    shank, foot = geo["shank"], geo["foot"]
+    bodies = [("shank", shank[0], shank[1], carry(knee, ths, ws, als, shank[2]), als),
+              ("foot", foot[0], foot[1], carry(ankle, thf, wf, alf, foot[2]), alf)]
+    contacts = [carry(ankle, thf, wf, alf, (cx, by))]
+    # tail side: joints 4..1 carry segments 4..1 (gear sign -1); tip side: joints 5..8
+    # carry segments 6..9 (+1); each segment's frame origin is its joint towards the boot
+    for sgn, joints, segs in ((-1, (4, 3, 2, 1), (4, 3, 2, 1)), (1, (5, 6, 7, 8), (6, 7, 8, 9))):
+        o, t_, w_, a_ = ankle, thf, wf, alf
+        for n, (j, s) in enumerate(zip(joints, segs)):
+            o = carry(o, t_, w_, a_, (cx + sgn * L / 2, by) if n == 0 else (sgn * L, 0))
+            jn = "ski_%s_joint%d" % (sd, j)
+            t_, w_, a_ = t_ + sgn * q(jn), w_ + sgn * qd(jn), a_ + sgn * qdd(jn)
+            m = segm[s - 1]
+            bodies.append(("ski%d" % s, m, m * L * L / 12, carry(o, t_, w_, a_, (sgn * L / 2, cy)), a_))
+            contacts.append(carry(o, t_, w_, a_, (sgn * L / 2, 0)))
+    return {"knee": knee, "ankle": ankle, "shank_angle": ths, "foot_angle": thf,
+            "bodies": bodies, "contacts": contacts}
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("result")
@@ -90,27 +155,10 @@ def main():
     ap.add_argument("--landopt", default=os.path.join(HERE, "..", "build", "clients", "cli", "landopt"))
     a = ap.parse_args()
     P = params(a.landopt, a.model)
+    geo = geometry(P)
     d = json.load(open(a.result))
     S, T, sd = d["series"], d["time"], a.side
-    bm = P["body.mass"]
-    sm, sl = bm / 75.0, P["body.height"] / 1.8  # gait2d's scaling rules (model_params.c)
-    g = P["environment.gravity"]
-    G = (g * math.sin(P["environment.slope"]), -g * math.cos(P["environment.slope"]))
-    L = P["ski.length"] / 9
-    segm = P["ski.segment_mass"]
-    cx, by, cy = P["ski.center_x"], P["ski.base_y"], P["ski.cm_y"]
-    L_th, L_sh = P["segments.thigh.length"] * sl, P["segments.shank.length"] * sl
-    shank = (P["segments.shank.mass"] * sm, P["segments.shank.inertia"] * sm * sl * sl,
-             tuple(c * sl for c in P["segments.shank.cm"]))
-    parts = [(P["segments.foot.mass"] * sm, P["segments.foot.inertia"] * sm * sl * sl,
-              tuple(c * sl for c in P["segments.foot.cm"])),
-             (P["boot.mass"], P["boot.inertia"], tuple(P["boot.cm"])),
-             (P["binding.mass"], P["binding.inertia"], tuple(P["binding.cm"])),
-             (segm[4], segm[4] * L * L / 12, (cx, by + cy))]
-    M = sum(p[0] for p in parts)
-    C = tuple(sum(p[0] * p[2][i] for p in parts) / M for i in (0, 1))
-    J = sum(p[1] + p[0] * ((p[2][0] - C[0]) ** 2 + (p[2][1] - C[1]) ** 2) for p in parts)
-    foot = (M, J, C)
+    bm, g, G = geo["bm"], geo["g"], geo["G"]
 
     print("# %s: knee_%s by hand [N m/kg], extension +; leg = shank + foot body (foot, boot, "
           "binding, middle ski segment), ski = its 8 free segments, front = the 4 ahead of the boot"
@@ -122,35 +170,8 @@ def main():
         if not (a.t_from <= T[k] <= a.t_to) and a.node is None:
             continue
         h = T[k] - T[k - 1]
-        q = lambda c: S["q/" + c][k]
-        qd = lambda c: S["qdot/" + c][k]
-        qdd = lambda c: (S["qdot/" + c][k] - S["qdot/" + c][k - 1]) / h
-        hip = ((q("trunk_tx"), q("trunk_ty")), (qd("trunk_tx"), qd("trunk_ty")),
-               (qdd("trunk_tx"), qdd("trunk_ty")))
-        th = [q("trunk_tilt") + q("hip_flexion_" + sd)]
-        w = [qd("trunk_tilt") + qd("hip_flexion_" + sd)]
-        al = [qdd("trunk_tilt") + qdd("hip_flexion_" + sd)]
-        knee = carry(hip, th[0], w[0], al[0], (0, -L_th))
-        ths, ws, als = (th[0] + q("knee_angle_" + sd), w[0] + qd("knee_angle_" + sd),
-                        al[0] + qdd("knee_angle_" + sd))
-        ankle = carry(knee, ths, ws, als, (0, -L_sh))
-        thf, wf, alf = (ths + q("ankle_angle_" + sd), ws + qd("ankle_angle_" + sd),
-                        als + qdd("ankle_angle_" + sd))
-        # bodies: (name, mass, inertia, cm (p, v, a), alpha); contacts: (p, v, a)
-        bodies = [("shank", shank[0], shank[1], carry(knee, ths, ws, als, shank[2]), als),
-                  ("foot", foot[0], foot[1], carry(ankle, thf, wf, alf, foot[2]), alf)]
-        contacts = [carry(ankle, thf, wf, alf, (cx, by))]
-        # tail side: joints 4..1 carry segments 4..1 (gear sign -1); tip side: joints 5..8
-        # carry segments 6..9 (+1); each segment's frame origin is its joint towards the boot
-        for sgn, joints, segs in ((-1, (4, 3, 2, 1), (4, 3, 2, 1)), (1, (5, 6, 7, 8), (6, 7, 8, 9))):
-            o, t_, w_, a_ = ankle, thf, wf, alf
-            for n, (j, s) in enumerate(zip(joints, segs)):
-                o = carry(o, t_, w_, a_, (cx + sgn * L / 2, by) if n == 0 else (sgn * L, 0))
-                jn = "ski_%s_joint%d" % (sd, j)
-                t_, w_, a_ = t_ + sgn * q(jn), w_ + sgn * qd(jn), a_ + sgn * qdd(jn)
-                m = segm[s - 1]
-                bodies.append(("ski%d" % s, m, m * L * L / 12, carry(o, t_, w_, a_, (sgn * L / 2, cy)), a_))
-                contacts.append(carry(o, t_, w_, a_, (sgn * L / 2, 0)))
+        wk = walk(geo, S, T, k, sd)
+        knee, bodies, contacts = wk["knee"], wk["bodies"], wk["contacts"]
         kp = knee[0]
 
         def share(bs, cs):

@@ -72,6 +72,7 @@ case("touchdown_outside_grid", job(acl={"touchdown_s": 0.5}), "/inputs/acl/touch
 case("window_past_grid_end", job(grid={"t1": 0.03}), "/inputs/acl/window_s")
 case("window_zero", job(acl={"window_s": 0}), "/inputs/acl/window_s")
 case("refine_below_one", job(grid={"touchdown_refine": 0.5}), "/inputs/grid/touchdown_refine")
+case("refine_before_negative", job(grid={"refine_before_s": -0.01}), "/inputs/grid/refine_before_s")
 case("sigma_zero", job(sigma={"knee_angle_r": 0}), "/inputs/sigma/knee_angle_r")
 case("sigma_unknown_signal", job(sigma={"elbow_flexion": 3}), "/inputs/sigma/elbow_flexion")
 case("sigma_none_tracked", job(sigma={c: None for c in coords}), "/inputs/sigma")
