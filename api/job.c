@@ -95,13 +95,15 @@ static const lo_option settings[] = {
     ROW("grid", "scheme", LO_OPT_ENUM, OFF(scheme), 0, 0, 1, "backward_euler|midpoint", "",
      "collocation scheme"),
     ROW("grid", "touchdown_refine", LO_OPT_DOUBLE, OFF(touchdown_refine), 4.0, 1.0, 100.0, NULL, "",
-     "node density factor in [t_c - refine_before_s, t_c + max(window, 0.1 s)] relative to the rest "
+     "node density factor in [t_c - refine_before_s, t_c + max(window_s, refine_after_s)] relative to the rest "
      "(1: uniform grid; the default 4 gives 3 ms steps through the impact and 12 ms outside on "
      "60 nodes, so that the skis' contact (period ~34 ms per segment) is resolved: `landopt "
      "study` checks it against twice the nodes)"),
     ROW("grid", "refine_before_s", LO_OPT_DOUBLE, OFF(refine_before_s), 0.01, 0.0, 1.0, NULL, "s",
      "how long before t_c the dense window of touchdown_refine begins (the model's own first "
      "snow contact may precede the data's t_c: summary.touchdown_detected_s)"),
+    ROW("grid", "refine_after_s", LO_OPT_DOUBLE, OFF(refine_after_s), 0.1, 0.0, 1.0, NULL, "s",
+     "how long after t_c the dense window ends (never before the ACL window, acl.window_s)"),
     ROW("guess", "activation", LO_OPT_DOUBLE, OFF(guess_activation), 0.05, 0.0, 1.0, NULL, "",
      "activations and excitations of the initial guess from the data (no warm start)"),
     ROW("guess", "smoothing_s", LO_OPT_DOUBLE, OFF(guess_smoothing_s), 0.01, 0.0, 0.1, NULL, "s",

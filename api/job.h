@@ -66,6 +66,7 @@ typedef struct lo_job_settings {
     int scheme;              /* enum lo_ocp_scheme */
     double touchdown_refine; /* node density factor around touchdown [-], 1 = uniform */
     double refine_before_s;  /* the dense window starts this long before touchdown [s] */
+    double refine_after_s;   /* ... and ends this long after it, at least the ACL window [s] */
     double guess_activation; /* activations and excitations of the data guess [-] */
     double guess_smoothing_s; /* kernel width of the data smoothing for the guess [s], 0: spline */
 } lo_job_settings;

@@ -4,7 +4,7 @@
  * One solve (a "stage") is Heinrich et al. 2020's optimal control problem on the skier:
  *   model     the base parameters loaded once by lo_runner_init, with the job's overrides;
  *   grid      t0..t1 with `nodes` nodes, denser by touchdown_refine in [tc - refine_before_s,
- *             tc + max(window, 0.1)] s (lo_ocp_grid_refined), touchdown tc = acl.touchdown_s;
+ *             tc + max(window, refine_after_s)] s (lo_ocp_grid_refined), tc = acl.touchdown_s;
  *   bounds    0 <= u <= 1 (eq. 3b), 0 <= a <= 1, 0.2 <= lce <= 2.5 Lceopt, |ski joint| <= 0.5
  *             rad; with constraints.initial_ski (default) the ski joints are straight and at rest
  *             at the first node (without it the optimiser started from folded, whipping skis:
@@ -389,8 +389,9 @@ static void check_start(const skier_run *s, const json_t *doc, const char *point
     const char *sc = json_string_value(json_object_get(g, "scheme"));
     const char *own_sc = scheme_name(s->job);
     double tr = json_number_value(json_object_get(g, "touchdown_refine"));
-    const json_t *rbj = json_object_get(g, "refine_before_s"); /* absent before round 6: 0.01 */
-    double rb = rbj ? json_number_value(rbj) : 0.01;
+    const json_t *rbj = json_object_get(g, "refine_before_s"); /* absent before round 6: */
+    const json_t *raj = json_object_get(g, "refine_after_s");  /* [tc - 0.01, tc + 0.1] */
+    double rb = rbj ? json_number_value(rbj) : 0.01, ra = raj ? json_number_value(raj) : 0.1;
     if (t0 > js->t0 + 1e-9 || t1 < js->t1 - 1e-9)
         warn_start(
             warnings, pointer, "provenance.grid.t0, provenance.grid.t1",
@@ -400,15 +401,16 @@ static void check_start(const skier_run *s, const json_t *doc, const char *point
             what, t0, t1, js->t0, js->t1);
     else if (fabs(t0 - js->t0) > 1e-9 || fabs(t1 - js->t1) > 1e-9 || nodes != s->n ||
              (sc && strcmp(sc, own_sc)) || fabs(tr - js->touchdown_refine) > 1e-9 ||
-             fabs(rb - js->refine_before_s) > 1e-9)
+             fabs(rb - js->refine_before_s) > 1e-9 || fabs(ra - js->refine_after_s) > 1e-9)
         warn_start(
             warnings, pointer, "provenance.grid",
             "the %s is on another grid (%ld nodes on [%g, %g] s, %s, touchdown_refine %g from "
-            "%g s before touchdown; this job: %d nodes on [%g, %g] s, %s, touchdown_refine %g "
-            "from %g s): it was interpolated onto this job's times, so it is a guess, not a "
-            "converged start; use the same inputs.grid to continue a solution",
-            what, nodes, t0, t1, sc ? sc : "?", tr, rb, s->n, js->t0, js->t1, own_sc,
-            js->touchdown_refine, js->refine_before_s);
+            "%g s before touchdown to %g s after; this job: %d nodes on [%g, %g] s, %s, "
+            "touchdown_refine %g from %g to %g s): it was interpolated onto this job's times, "
+            "so it is a guess, not a converged start; use the same inputs.grid to continue a "
+            "solution",
+            what, nodes, t0, t1, sc ? sc : "?", tr, rb, ra, s->n, js->t0, js->t1, own_sc,
+            js->touchdown_refine, js->refine_before_s, js->refine_after_s);
 }
 
 static int resolve(const lo_run_hooks *hooks, const skier_run *s, int kind, const char *id,
@@ -451,6 +453,7 @@ static const char *const grid_pointers[][2] = {
     {"/t1", "/inputs/grid/t1"},
     {"/touchdown_refine", "/inputs/grid/touchdown_refine"},
     {"/refine_before_s", "/inputs/grid/refine_before_s"},
+    {"/refine_after_s", "/inputs/grid/refine_after_s"},
     {"/t", "/inputs/grid"},
     {NULL, NULL}};
 static const char *const guess_pointers[][2] = {{"/guess", "/inputs/warm_start"}, {NULL, NULL}};
@@ -480,7 +483,7 @@ static int setup_skier(skier_run *s, const lo_job *job, lo_error *err)
     if (!s->t || !s->gx || !s->gu || !s->data)
         return lo_error_set(err, LO_ENOMEM, "", "out of memory");
     double ta = js->touchdown_s - js->refine_before_s;
-    double tb = js->touchdown_s + fmax(js->acl_window_s, 0.1);
+    double tb = js->touchdown_s + fmax(js->acl_window_s, js->refine_after_s);
     if (ta < js->t0) ta = js->t0;
     if (tb > js->t1) tb = js->t1;
     if ((rc = lo_ocp_grid_refined(js->t0, js->t1, s->n, ta, tb, js->touchdown_refine, s->t, err))) {
@@ -741,13 +744,14 @@ static json_t *stage_document(skier_run *s, const lo_ocp_result *r, const char *
     const lo_knee_provenance_entry *kp = lo_knee_provenance(&nkp);
     for (int k = 0; k < nkp; k++)
         if (strchr(kp[k].tag, 'E')) json_array_append_new(est, json_string(kp[k].name));
-    json_t *prov = json_pack("{s:s,s:s,s:s,s:s,s:s,s:s,s:{s:f,s:f,s:i,s:s,s:f,s:f},s:O,s:o}", "landopt",
+    json_t *prov = json_pack("{s:s,s:s,s:s,s:s,s:s,s:s,s:{s:f,s:f,s:i,s:s,s:f,s:f,s:f},s:O,s:o}", "landopt",
                              lo_version(), "ipopt", lo_ipopt_version(), "model_hash", mh,
                              "model_file", lo_job_model_file(), "data_hash", dh, "data_origin",
                              job->tracking->origin, "grid", "t0", job->s.t0, "t1", job->s.t1,
                              "nodes", n, "scheme", scheme_name(job),
                              "touchdown_refine", job->s.touchdown_refine, "refine_before_s",
-                             job->s.refine_before_s, "options",
+                             job->s.refine_before_s, "refine_after_s", job->s.refine_after_s,
+                             "options",
                              job->options ? job->options : json_null(), "estimates", est);
 
     json_t *d = json_object();

@@ -57,7 +57,7 @@ static const double paper_moments[2][3] = {{0.90, 1.62, -0.85}, {0.61, 0.62, 0.5
 typedef struct study_opts {
     const char *tracking, *sigma, *model, *outdir, *job_out, *warm, *solver_json;
     int nodes, max_iter, plots, quiet, nsweep, cold, mesh_check;
-    double t0, t1, refine, refine_before, tol, acl_weight, max_wall_s;
+    double t0, t1, refine, refine_before, refine_after, tol, acl_weight, max_wall_s;
     const char *acl_form; /* "mean" | "integral" | NULL (the job default, mean) */
     const char *scheme;   /* "backward_euler" | "midpoint" | NULL (the job default) */
     double sweep[MAX_SWEEP];
@@ -84,8 +84,10 @@ static void usage(FILE *out)
             "  --scheme S        collocation rule: backward_euler (the job default) or midpoint\n"
             "  --refine F        node density factor around touchdown (default: the job default, 4;\n"
             "                    1 is uniform)\n"
-            "  --refine-before S the dense window starts S seconds before touchdown (default:\n"
-            "                    the job default, grid.refine_before_s)\n"
+            "  --refine-before S, --refine-after S\n"
+            "                    the dense window runs from S seconds before touchdown to S\n"
+            "                    after it (default: the job defaults, grid.refine_before_s\n"
+            "                    and grid.refine_after_s)\n"
             "  --tol X           IPOPT tolerance (default: the job default, 1e-4; constr_viol_tol\n"
             "                    1e-4 in BW, BW m, rad/s, 1/s, Fmax: api/FORMATS.md)\n"
             "  --max-iter N      IPOPT iterations per solve (default 3000)\n"
@@ -290,6 +292,8 @@ static json_t *build_inputs(const study_opts *o, lo_error *err)
     if (isfinite(o->refine)) json_object_set_new(grid, "touchdown_refine", json_real(o->refine));
     if (isfinite(o->refine_before))
         json_object_set_new(grid, "refine_before_s", json_real(o->refine_before));
+    if (isfinite(o->refine_after))
+        json_object_set_new(grid, "refine_after_s", json_real(o->refine_after));
     if (o->scheme) json_object_set_new(grid, "scheme", json_string(o->scheme));
     json_object_set_new(in, "grid", grid);
     /* the job's solver defaults (cli.h); --tol and --solver override */
@@ -713,6 +717,7 @@ enum {
     KEY_T1,
     KEY_REFINE,
     KEY_REFINE_BEFORE,
+    KEY_REFINE_AFTER,
     KEY_TOL,
     KEY_MAX_WALL,
     KEY_ACL_WEIGHT,
@@ -738,6 +743,7 @@ static const lo_cli_opt study_options[] = {{"no-plots", KEY_NO_PLOTS, 0},
                                            {"t1", KEY_T1, 1},
                                            {"refine", KEY_REFINE, 1},
                                            {"refine-before", KEY_REFINE_BEFORE, 1},
+                                           {"refine-after", KEY_REFINE_AFTER, 1},
                                            {"tol", KEY_TOL, 1},
                                            {"max-wall", KEY_MAX_WALL, 1},
                                            {"acl-weight", KEY_ACL_WEIGHT, 1},
@@ -802,6 +808,9 @@ static int on_study_opt(void *ctx, int key, const char *v)
     case KEY_REFINE_BEFORE:
         bad = lo_cli_parse_double(v, &o->refine_before);
         break;
+    case KEY_REFINE_AFTER:
+        bad = lo_cli_parse_double(v, &o->refine_after);
+        break;
     case KEY_TOL:
         bad = lo_cli_parse_double(v, &o->tol);
         break;
@@ -830,7 +839,7 @@ static int on_study_opt(void *ctx, int key, const char *v)
 int lo_cmd_study(int argc, char **argv)
 {
     study_opts o = {0};
-    o.t0 = o.t1 = o.refine = o.refine_before = o.tol = o.acl_weight = o.max_wall_s = NAN;
+    o.t0 = o.t1 = o.refine = o.refine_before = o.refine_after = o.tol = o.acl_weight = o.max_wall_s = NAN;
     o.plots = 1;
     o.mesh_check = 1;
     o.outdir = "study";
