@@ -744,15 +744,14 @@ static json_t *stage_document(skier_run *s, const lo_ocp_result *r, const char *
     const lo_knee_provenance_entry *kp = lo_knee_provenance(&nkp);
     for (int k = 0; k < nkp; k++)
         if (strchr(kp[k].tag, 'E')) json_array_append_new(est, json_string(kp[k].name));
-    json_t *prov = json_pack("{s:s,s:s,s:s,s:s,s:s,s:s,s:{s:f,s:f,s:i,s:s,s:f,s:f,s:f},s:O,s:o}", "landopt",
-                             lo_version(), "ipopt", lo_ipopt_version(), "model_hash", mh,
-                             "model_file", lo_job_model_file(), "data_hash", dh, "data_origin",
-                             job->tracking->origin, "grid", "t0", job->s.t0, "t1", job->s.t1,
-                             "nodes", n, "scheme", scheme_name(job),
-                             "touchdown_refine", job->s.touchdown_refine, "refine_before_s",
-                             job->s.refine_before_s, "refine_after_s", job->s.refine_after_s,
-                             "options",
-                             job->options ? job->options : json_null(), "estimates", est);
+    json_t *prov =
+        json_pack("{s:s,s:s,s:s,s:s,s:s,s:s,s:{s:f,s:f,s:i,s:s,s:f,s:f,s:f},s:O,s:o}", "landopt",
+                  lo_version(), "ipopt", lo_ipopt_version(), "model_hash", mh, "model_file",
+                  lo_job_model_file(), "data_hash", dh, "data_origin", job->tracking->origin,
+                  "grid", "t0", job->s.t0, "t1", job->s.t1, "nodes", n, "scheme", scheme_name(job),
+                  "touchdown_refine", job->s.touchdown_refine, "refine_before_s",
+                  job->s.refine_before_s, "refine_after_s", job->s.refine_after_s, "options",
+                  job->options ? job->options : json_null(), "estimates", est);
 
     json_t *d = json_object();
     json_object_set_new(d, "format", json_string("landopt-result/1"));

@@ -623,11 +623,31 @@ static int run_sweep(const study_opts *o, const json_t *warm, progress_ctx *pc, 
     return rc;
 }
 
+/* The largest value of a result's series at the node times t >= from (NAN when none); *when its
+ * time. */
+static double peak_from(const json_t *res, const char *name, double from, double *when)
+{
+    const json_t *v = series(res, name), *time = json_object_get(res, "time");
+    double best = NAN;
+    *when = NAN;
+    for (size_t k = 0; k < json_array_size(v); k++) {
+        double t = at(time, (int)k), x = at(v, (int)k);
+        if (t >= from && isfinite(x) && !(x <= best)) best = x, *when = t;
+    }
+    return best;
+}
+
 /* The mesh check (issue 11): the baseline solved again on twice the nodes of its grid (the same
  * ends and refinement), warm-started from it, and the relative change of the peak normal snow
- * force and of each knee's peak ACL force. A discretisation that resolves the impact changes
- * them by less than MESH_TOL. Prints the table, writes DIR/mesh_check.json; *ok is cleared when
- * the fine solve fails or a change exceeds MESH_TOL. Returns a CLI exit code. */
+ * force and of each knee's peak ACL force **of the landing**: over the nodes from the earlier of
+ * the two solves' first snow contacts (summary.touchdown_detected_s) on. The flight before it is
+ * left out because the first nodes carry the free initial state's transient (the muscle states
+ * of node 0 are free: a fine solve started with a 123 kN vasti force there, and its left ACL
+ * force at node 1, in the air, 0.62 BW, exceeded the landing's 0.53), which is not the impact
+ * whose resolution is checked; a global maximum that lies there is printed beside the table. A
+ * discretisation that resolves the impact changes the peaks by less than MESH_TOL. Prints the
+ * table, writes DIR/mesh_check.json; *ok is cleared when the fine solve fails or a change exceeds
+ * MESH_TOL. Returns a CLI exit code. */
 #define MESH_TOL 0.05
 static int run_mesh_check(const study_opts *o, const json_t *base, progress_ctx *pc, int *ok)
 {
@@ -663,29 +683,45 @@ static int run_mesh_check(const study_opts *o, const json_t *base, progress_ctx 
     if (!st) st = res;
     static const char *const names[3] = {"snow/total_normal_bw", "knee_r/F_acl_bw",
                                          "knee_l/F_acl_bw"};
-    static const char *const keys[3][2] = {
-        {"peak_grf_bw", NULL}, {"peak_acl_bw", "r"}, {"peak_acl_bw", "l"}};
     static const char *const labels[3] = {"peak normal snow force", "peak ACL force, right",
                                           "peak ACL force, left"};
     json_t *rows = json_object();
-    printf("\nmesh check: the baseline on %d nodes against %d (same ends and refinement)\n", n,
-           2 * n);
+    double tc = summary_num(base, "touchdown_detected_s", NULL),
+           tf = summary_num(st, "touchdown_detected_s", NULL);
+    double from = isfinite(tc) && isfinite(tf) ? fmin(tc, tf)
+                  : isfinite(tc)               ? tc
+                                               : time_at(base, 0);
+    printf("\nmesh check: the baseline on %d nodes against %d (same ends and refinement), the "
+           "landing's peaks (from the first snow contact, %.0f ms)\n",
+           n, 2 * n, 1000 * from);
     int conv = converged(st);
     if (!conv) *ok = 0;
     for (int k = 0; k < 3; k++) {
-        double a = summary_num(base, keys[k][0], keys[k][1]);
-        double b = summary_num(st, keys[k][0], keys[k][1]);
+        double ta, tb, ga, gb;
+        double a = peak_from(base, names[k], from, &ta), b = peak_from(st, names[k], from, &tb);
+        double ma = peak_from(base, names[k], -INFINITY, &ga),
+               mb = peak_from(st, names[k], -INFINITY, &gb);
         double rel = fabs(b - a) / fmax(fabs(b), 1e-9);
         printf("  %-26s %8.3f BW -> %8.3f BW  change %5.1f %%%s\n", labels[k], a, b, 100 * rel,
                rel < MESH_TOL ? "" : "  (above 5 %: refine the grid)");
+        for (int s2 = 0; s2 < 2; s2++) {
+            double m = s2 ? mb : ma, g = s2 ? gb : ga, p = s2 ? b : a;
+            if (m > p)
+                printf("    (the %s solve's largest, %.3f BW at %.0f ms, is in the flight before "
+                       "the landing: not compared)\n",
+                       s2 ? "fine" : "coarse", m, 1000 * g);
+        }
         if (!(rel < MESH_TOL)) *ok = 0;
-        json_object_set_new(rows, names[k], json_pack("{s:f,s:f,s:f}", "coarse", a, "fine", b,
-                                                      "relative_change", rel));
+        json_object_set_new(rows, names[k],
+                            json_pack("{s:f,s:f,s:f,s:f,s:f}", "coarse", a, "fine", b,
+                                      "relative_change", rel, "coarse_time_s", ta, "fine_time_s",
+                                      tb));
     }
     printf("  fine solve: %s; mesh check %s\n", status_of(st),
            *ok ? "passed (every change < 5 %)" : "NOT passed: the grid does not resolve the impact");
-    json_t *doc2 = json_pack("{s:i,s:i,s:s,s:f,s:o}", "nodes", n, "fine_nodes", 2 * n,
-                             "fine_status", status_of(st), "tolerance", MESH_TOL, "peaks", rows);
+    json_t *doc2 =
+        json_pack("{s:i,s:i,s:s,s:f,s:f,s:o}", "nodes", n, "fine_nodes", 2 * n, "fine_status",
+                  status_of(st), "tolerance", MESH_TOL, "from_s", from, "peaks", rows);
     char path[PATH_MAX_LEN];
     snprintf(path, sizeof path, "%s/mesh_check.json", o->outdir);
     int io = write_json(doc2, path);
@@ -839,7 +875,8 @@ static int on_study_opt(void *ctx, int key, const char *v)
 int lo_cmd_study(int argc, char **argv)
 {
     study_opts o = {0};
-    o.t0 = o.t1 = o.refine = o.refine_before = o.refine_after = o.tol = o.acl_weight = o.max_wall_s = NAN;
+    o.t0 = o.t1 = o.refine = o.refine_before = o.refine_after = o.tol = o.acl_weight =
+        o.max_wall_s = NAN;
     o.plots = 1;
     o.mesh_check = 1;
     o.outdir = "study";
