@@ -336,6 +336,67 @@ static void warm_start_from_another_model_is_detected(void)
     json_decref(ra);
 }
 
+/* grid.refine_before_s and grid.refine_after_s move the dense window: a 21-node track job on
+ * [-0.1, 0.06] s with the window [-0.05, 0.05] s. The oracle is the grid's definition, not its
+ * code: every step that lies inside the window is touchdown_refine (4) times shorter than every
+ * step outside it, the dense steps begin at the window's start (to within one coarse step's
+ * part), and the result's provenance.grid names the window; the default window (-0.01 s) puts
+ * its first dense step later. */
+static void refinement_window_is_the_jobs(void)
+{
+    double win[2][2] = {{0.05, 0.05}, {NAN, NAN}};
+    double first_dense[2];
+    for (int v = 0; v < 2; v++) {
+        json_t *d = json_pack("{s:s,s:{s:{s:i,s:f,s:f},s:{s:i}}}", "process", "track", "inputs",
+                              "grid", "nodes", 21, "t0", -0.1, "t1", 0.06, "solver", "max_iter", 0);
+        json_t *g = json_object_get(json_object_get(d, "inputs"), "grid");
+        if (isfinite(win[v][0])) {
+            json_object_set_new(g, "refine_before_s", json_real(win[v][0]));
+            json_object_set_new(g, "refine_after_s", json_real(win[v][1]));
+        }
+        lo_job *j = NULL;
+        lo_error err;
+        json_t *r = NULL;
+        int rc = lo_job_parse(NULL, d, NULL, &j, &err);
+        if (!rc) rc = lo_job_run(j, NULL, &r, &err);
+        if (rc) fprintf(stderr, "%s: %s\n", err.pointer, err.text);
+        ASSERT_INT_EQ(rc, 0);
+        json_t *t = json_object_get(r, "time");
+        ASSERT_INT_EQ(json_array_size(t), 21);
+        double hin = INFINITY, hin_max = 0, hout = 0, hout_min = INFINITY;
+        first_dense[v] = NAN;
+        for (size_t k = 0; k + 1 < 21; k++) {
+            double a = json_number_value(json_array_get(t, k)),
+                   b = json_number_value(json_array_get(t, k + 1));
+            double lo = v ? -0.01 : -win[v][0], hi = v ? 0.1 : win[v][1];
+            if (a >= lo - 1e-12 && b <= hi + 1e-12) {
+                hin = fmin(hin, b - a), hin_max = fmax(hin_max, b - a);
+                if (!isfinite(first_dense[v])) first_dense[v] = a;
+            } else if (b <= lo + 1e-12 || a >= hi - 1e-12) {
+                hout = fmax(hout, b - a), hout_min = fmin(hout_min, b - a);
+            }
+        }
+        fprintf(stderr,
+                "window %s: dense steps %.4g..%.4g s, outside %.4g..%.4g s (ratio %.4g, want "
+                "4), first dense node %.4g s\n",
+                v ? "default" : "[-0.05, 0.05] s", hin, hin_max, hout_min, hout, hout / hin,
+                first_dense[v]);
+        EXPECT_NEAR(hin_max, hin, 1e-12);
+        EXPECT_NEAR(hout_min, hout, 1e-12);
+        EXPECT_NEAR(hout / hin, 4.0, 1e-9);
+        json_t *pg = json_object_get(json_object_get(r, "provenance"), "grid");
+        EXPECT_NEAR(json_number_value(json_object_get(pg, "refine_before_s")),
+                    v ? 0.01 : win[v][0], 1e-12);
+        EXPECT_NEAR(json_number_value(json_object_get(pg, "refine_after_s")),
+                    v ? 0.1 : win[v][1], 1e-12);
+        if (!v) EXPECT_TRUE(first_dense[v] >= -0.05 - 1e-12 && first_dense[v] < -0.05 + hout);
+        json_decref(r);
+        lo_job_destroy(j);
+        json_decref(d);
+    }
+    EXPECT_TRUE(first_dense[1] > first_dense[0] + 0.03);
+}
+
 int main(void)
 {
     TEST_RUN(selftest_runs_and_reports_progress);
@@ -343,5 +404,6 @@ int main(void)
     TEST_RUN(study_and_sweep_chain_their_stages);
     TEST_RUN(warm_start_from_another_grid_is_interpolated);
     TEST_RUN(warm_start_from_another_model_is_detected);
+    TEST_RUN(refinement_window_is_the_jobs);
     return TEST_DONE();
 }
