@@ -535,6 +535,9 @@ static int setup_skier(skier_run *s, const lo_job *job, lo_error *err)
          * knee's multibody row (the sub-tree below the knee and the muscles crossing it) */
         int knee_rows[2] = {LO_F_MB + LO_Q_KNEE_R, LO_F_MB + LO_Q_KNEE_L};
         if ((rc = lo_ocp_set_node_cost_rows(s->ocp, s->acl_term, 2, knee_rows, err))) return rc;
+        if ((rc = lo_ocp_set_node_cost_residuals(s->ocp, s->acl_term, 2, lo_knee_acl_residuals,
+                                                 err)))
+            return rc;
     }
     if (js->w_reg > 0 && (term = lo_ocp_add_regularization(s->ocp, "regularization", js->w_reg,
                                                            js->reg_kind ? LO_REG_XDOT : LO_REG_DU,

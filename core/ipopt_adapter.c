@@ -542,6 +542,9 @@ int lo_ocp_solve(lo_ocp *ocp, const lo_solver_options *o, const lo_ocp_guess *gu
     if (strcmp(o->hessian_approximation, "exact") == 0) {
         lo_ocp_hess_set_fd(ocp, strcmp(o->hessian_fd, "central") ? LO_HESS_FORWARD
                                                                    : LO_HESS_CENTRAL);
+        lo_ocp_hess_set_node_cost(ocp, strcmp(o->node_cost_hessian, "gauss-newton")
+                                           ? LO_HESS_NODE_EXACT
+                                           : LO_HESS_NODE_GAUSS_NEWTON);
         /* the pattern is probed at the initial guess (kept for later solves of this ocp until a
          * node cost's weight turns on or off) */
         int hn = lo_ocp_hess_prepare(ocp, z, err) ? -1 : lo_ocp_hess_nnz(ocp);

@@ -64,6 +64,7 @@ typedef struct lo_solver_options {
                                         previous stage's primal and dual solution (api/runner.c) */
     char hessian_approximation[LO_SOLVER_STR_MAX]; /* "exact" | "limited-memory" */
     char hessian_fd[LO_SOLVER_STR_MAX];            /* "forward" | "central" */
+    char node_cost_hessian[LO_SOLVER_STR_MAX];     /* "exact" | "gauss-newton" (J_acl) */
     char mu_strategy[LO_SOLVER_STR_MAX];        /* "monotone" | "adaptive" */
     char warm_start_mu_strategy[LO_SOLVER_STR_MAX]; /* mu_strategy of a warm start with
                                                      * multipliers: "monotone" | "adaptive" */

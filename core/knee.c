@@ -190,3 +190,25 @@ int lo_knee_acl_cost(void *ctx, double t, const double *x, const double *xdot, c
     }
     return isfinite(*g) ? 0 : LO_EDOMAIN;
 }
+
+int lo_knee_acl_residuals(void *ctx, double t, const double *x, const double *xdot,
+                          const double *u, double *r, double *dr_dx, double *dr_dxdot,
+                          double *dr_du)
+{
+    const lo_knee_acl_ctx *c = ctx;
+    (void)t, (void)u, (void)dr_du;
+    for (int side = 0; side < 2; side++) {
+        lo_knee_loads l;
+        int rc = lo_knee_eval(c->model, (enum lo_side)side, x, xdot, &l,
+                              dr_dx ? dr_dx + side * LO_NX : NULL,
+                              dr_dxdot ? dr_dxdot + side * LO_NX : NULL);
+        if (rc) return rc;
+        r[side] = l.f_acl / c->c;
+        for (int k = 0; k < LO_NX; k++) {
+            if (dr_dx) dr_dx[side * LO_NX + k] /= c->c;
+            if (dr_dxdot) dr_dxdot[side * LO_NX + k] /= c->c;
+        }
+        if (!isfinite(r[side])) return LO_EDOMAIN;
+    }
+    return 0;
+}

@@ -141,5 +141,11 @@ typedef struct lo_knee_acl_ctx {
 } lo_knee_acl_ctx;
 int lo_knee_acl_cost(void *ctx, double t, const double *x, const double *xdot, const double *u,
                      double *g, double *dg_dx, double *dg_dxdot, double *dg_du);
+/* The same J_acl integrand in residual form (ocp.h lo_node_residual_fn, 2 residuals): r[side]
+ * = F_ACL,side / c (side 0 right, 1 left), g = 1/2 (r_0^2 + r_1^2), and the rows of
+ * dr_dx[2 * LO_NX], dr_dxdot[2 * LO_NX] (dr_du untouched), for the Gauss-Newton Hessian. */
+int lo_knee_acl_residuals(void *ctx, double t, const double *x, const double *xdot,
+                          const double *u, double *r, double *dr_dx, double *dr_dxdot,
+                          double *dr_du);
 
 #endif

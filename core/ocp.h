@@ -209,6 +209,28 @@ int lo_ocp_eval_jacobian(lo_ocp *ocp, const double *z, double *values);
  * copied. Returns 0 or LO_EINVAL naming the bad row. */
 int lo_ocp_set_node_cost_rows(lo_ocp *ocp, int term, int nrows, const int *rows, lo_error *err);
 
+/* Residual form of a node cost, g = 1/2 sum_k r_k^2 over nres residuals (J_acl: r = F_ACL / c
+ * per knee). Writes r[nres] and, when the pointers are not NULL, the dense gradients
+ * dr_dx[nres * nx], dr_dxdot[nres * nx], dr_du[nres * nu] (row k: residual k; zeroed by the
+ * caller). Must agree with the term's lo_node_cost_fn; must not allocate. */
+typedef int (*lo_node_residual_fn)(void *ctx, double t, const double *x, const double *xdot,
+                                   const double *u, double *r, double *dr_dx, double *dr_dxdot,
+                                   double *dr_du);
+#define LO_OCP_MAX_RESIDUALS 4
+/* Declares node-cost term `term` as 1/2 sum of nres (1..LO_OCP_MAX_RESIDUALS) squared residuals
+ * computed by fn (same ctx as the cost), so that its Hessian can be taken in the Gauss-Newton
+ * form (lo_ocp_hess_set_node_cost). Its residuals must depend only on the variables of the
+ * declared rows (lo_ocp_set_node_cost_rows) when rows are declared. 0 or LO_EINVAL. */
+int lo_ocp_set_node_cost_residuals(lo_ocp *ocp, int term, int nres, lo_node_residual_fn fn,
+                                   lo_error *err);
+
+/* The Hessian of the node costs declared with residuals: exact (finite differences of the
+ * cost's gradient, the default), or Gauss-Newton, sum_k grad r_k grad r_k^T: positive
+ * semidefinite, without the r_k Hess r_k part (J_acl: F_ACL times the curvature of F_ACL,
+ * indefinite where the ligament's force bends). Costs without residuals keep the exact form. */
+enum lo_hess_node { LO_HESS_NODE_EXACT = 0, LO_HESS_NODE_GAUSS_NEWTON = 1 };
+int lo_ocp_hess_set_node_cost(lo_ocp *ocp, enum lo_hess_node mode);
+
 /* How the differences are taken: forward (one gradient per colour, step 1.5e-8 (1 + |p|), the
  * default) or central (two per colour, step 1e-6 (1 + |p|); more accurate, twice the cost). */
 enum lo_hess_fd { LO_HESS_FORWARD = 0, LO_HESS_CENTRAL = 1 };

@@ -80,6 +80,7 @@ struct ocp_hess {
     /* per-interval pattern over p (lower triangle, Pall = FD pattern + full diagonal) */
     int pnnz;
     int *pdiag; /* [np] entry index of (a, a) */
+    int *pidx;  /* [np * np] entry index of (a, b), a >= b, or -1 (the Gauss-Newton terms) */
     /* colouring and recovery */
     int ncolour;
     int nsym;   /* entries read from the other column (by symmetry) */
@@ -103,12 +104,18 @@ struct ocp_hess {
     /* work */
     double *p, *pp, *g0, *g1, *g2, *hp, *eps;
     double *fb, *jx, *jxd, *ju;
+    double *rv, *rg; /* residual costs: [LO_OCP_MAX_RESIDUALS], [LO_OCP_MAX_RESIDUALS * np] */
+    int *rnz;        /* [np] nonzero positions of one residual's gradient */
 };
 
 void lo_ocp_hess_free(struct ocp_hess *h)
 {
     if (!h) return;
     free(h->pdiag);
+    free(h->pidx);
+    free(h->rv);
+    free(h->rg);
+    free(h->rnz);
     free(h->col_start);
     free(h->col_var);
     free(h->rec_start);
@@ -558,12 +565,18 @@ static int hess_build(lo_ocp *o, const double *z)
     h->g2 = calloc((size_t)np, sizeof(double));
     h->eps = calloc((size_t)np, sizeof(double));
     h->hp = calloc((size_t)h->pnnz + 1, sizeof(double));
+    h->rv = calloc(LO_OCP_MAX_RESIDUALS, sizeof(double));
+    h->rg = calloc((size_t)LO_OCP_MAX_RESIDUALS * np, sizeof(double));
+    h->rnz = malloc((size_t)np * sizeof(int));
+    if (!h->rv || !h->rg || !h->rnz) goto out;
     h->jx = calloc((size_t)pat[0]->nnz + 1, sizeof(double));
     h->jxd = calloc((size_t)pat[1]->nnz + 1, sizeof(double));
     h->ju = calloc((size_t)pat[2]->nnz + 1, sizeof(double));
     if (!h->p || !h->pp || !h->g0 || !h->g1 || !h->g2 || !h->eps || !h->hp || !h->jx ||
         !h->jxd || !h->ju)
         goto out;
+    h->pidx = pidx; /* kept */
+    pidx = NULL;
     o->hess = h;
     h = NULL;
     rc = 0;
@@ -593,6 +606,27 @@ int lo_ocp_hess_set_fd(lo_ocp *o, enum lo_hess_fd fd)
     if (fd != LO_HESS_FORWARD && fd != LO_HESS_CENTRAL) return LO_EINVAL;
     o->hess_central = fd == LO_HESS_CENTRAL;
     if (o->hess) o->hess->central = o->hess_central;
+    return 0;
+}
+
+int lo_ocp_hess_set_node_cost(lo_ocp *o, enum lo_hess_node mode)
+{
+    if (mode != LO_HESS_NODE_EXACT && mode != LO_HESS_NODE_GAUSS_NEWTON) return LO_EINVAL;
+    o->hess_gn = mode == LO_HESS_NODE_GAUSS_NEWTON;
+    return 0;
+}
+
+int lo_ocp_set_node_cost_residuals(lo_ocp *o, int term, int nres, lo_node_residual_fn fn,
+                                   lo_error *err)
+{
+    if (term < 0 || term >= o->nterms || o->terms[term].kind != TERM_NODE)
+        return lo_error_set(err, LO_EINVAL, "", "term %d is not a node cost", term);
+    if (!fn || nres < 1 || nres > LO_OCP_MAX_RESIDUALS)
+        return lo_error_set(err, LO_EINVAL, "", "node cost %s: a residual function and 1..%d "
+                            "residuals are needed, not %d", o->terms[term].name,
+                            LO_OCP_MAX_RESIDUALS, nres);
+    o->terms[term].res = fn;
+    o->terms[term].nres = nres;
     return 0;
 }
 
@@ -722,6 +756,42 @@ static int interval_fd(lo_ocp *o, struct ocp_hess *h, double tc, const double *l
     return 0;
 }
 
+/* H_p += cs sum_k grad r_k grad r_k^T for a node cost in residual form, at h->p (the
+ * Gauss-Newton Hessian of cs 1/2 sum r_k^2). Every product entry lies in the declared rows'
+ * structural product, hence in the pattern; one outside it is an internal error. */
+static int gauss_newton(lo_ocp *o, struct ocp_hess *h, double tc, const ocp_term *tm, double cs)
+{
+    int nx = o->nx, nu = o->nu, np = h->np, nr = tm->nres;
+    double *gx = h->rg, *gxd = h->rg + (size_t)nr * nx, *gu = h->rg + (size_t)2 * nr * nx;
+    memset(h->rg, 0, (size_t)nr * np * sizeof(double));
+    int rc = tm->res(tm->gctx, tc, h->p, h->p + nx, h->p + 2 * nx, h->rv, gx, gxd, gu);
+    if (rc) return rc;
+    for (int k = 0; k < nr; k++) {
+        /* residual k's gradient over p = (x, xdot, u), its nonzeros */
+        int nz = 0;
+        for (int a = 0; a < np; a++) {
+            double v = a < nx ? gx[k * nx + a] : a < 2 * nx ? gxd[k * nx + a - nx]
+                                                             : gu[k * nu + a - 2 * nx];
+            if (!isfinite(v)) return LO_EDOMAIN;
+            if (v != 0) h->rnz[nz++] = a;
+        }
+        for (int q = 0; q < nz; q++) {
+            int a = h->rnz[q];
+            double va = a < nx ? gx[k * nx + a] : a < 2 * nx ? gxd[k * nx + a - nx]
+                                                              : gu[k * nu + a - 2 * nx];
+            for (int s = 0; s <= q; s++) {
+                int b = h->rnz[s];
+                double vb = b < nx ? gx[k * nx + b] : b < 2 * nx ? gxd[k * nx + b - nx]
+                                                                  : gu[k * nu + b - 2 * nx];
+                int e = h->pidx[(size_t)a * np + b]; /* a >= b: rnz is increasing */
+                if (e < 0) return LO_EINTERNAL;
+                h->hp[e] += cs * va * vb;
+            }
+        }
+    }
+    return 0;
+}
+
 int lo_ocp_eval_hessian(lo_ocp *o, const double *z, double sigma, const double *lambda,
                         double *values)
 {
@@ -732,7 +802,7 @@ int lo_ocp_eval_hessian(lo_ocp *o, const double *z, double sigma, const double *
     int n = o->n, nx = o->nx;
     size_t nnz = (size_t)n * h->nD + (size_t)(n - 1) * h->nO;
     memset(values, 0, nnz * sizeof(double));
-    double cs[LO_OCP_MAX_TERMS];
+    double cs[LO_OCP_MAX_TERMS], gs[LO_OCP_MAX_TERMS];
     for (int i = 1; i < n && !rc; i++) {
         double tc = lo_ocp_colloc_point(o, z, i), hi = o->h[i], ih = 1.0 / hi;
         memcpy(h->p, o->pc, (size_t)nx * sizeof(double));
@@ -749,13 +819,22 @@ int lo_ocp_eval_hessian(lo_ocp *o, const double *z, double sigma, const double *
         for (int k = 0; k < o->nterms; k++) {
             ocp_term *tm = &o->terms[k];
             cs[k] = 0.0;
+            gs[k] = 0.0;
             if (tm->kind == TERM_NODE && tm->weight > 0 && tm->wq[i] > 0 && sigma != 0) {
                 cs[k] = sigma * tm->weight * tm->scale * tm->wq[i];
-                any = 1;
+                if (o->hess_gn && tm->res) {
+                    gs[k] = cs[k]; /* not differenced: its Gauss-Newton product below */
+                    cs[k] = 0.0;
+                } else {
+                    any = 1;
+                }
             }
         }
         memset(h->hp, 0, (size_t)h->pnnz * sizeof(double));
         if (any && (rc = interval_fd(o, h, tc, lam, cs))) break;
+        for (int k = 0; k < o->nterms && !rc; k++)
+            if (gs[k] != 0) rc = gauss_newton(o, h, tc, &o->terms[k], gs[k]);
+        if (rc) break;
         /* the constant Hessians of the quadratic terms, diagonal in p */
         for (int k = 0; k < o->nterms && sigma != 0; k++) {
             ocp_term *tm = &o->terms[k];

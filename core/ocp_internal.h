@@ -24,6 +24,8 @@ typedef struct ocp_term {
     void *gctx;
     int *cost_rows; /* node cost: [ncost_rows] DAE rows whose variables bound g's dependence */
     int ncost_rows; /* 0: g may depend on every variable of the collocation point */
+    lo_node_residual_fn res; /* node cost: g = 1/2 sum r_k^2 (lo_ocp_set_node_cost_residuals) */
+    int nres;
 } ocp_term;
 
 struct lo_ocp {
@@ -56,6 +58,7 @@ struct lo_ocp {
     double *lam_s;    /* [nf] work: multipliers of the DAE residuals of one interval */
     lo_ocp_eval_stats stats;
     int hess_central;      /* lo_ocp_hess_set_fd: 1 central differences */
+    int hess_gn;           /* lo_ocp_hess_set_node_cost: 1 Gauss-Newton for residual costs */
     struct ocp_hess *hess; /* Hessian pattern, colouring and work arrays (ocp_hessian.c); built
                               at the first lo_ocp_hess_* call, dropped when a term is added */
 };

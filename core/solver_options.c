@@ -98,6 +98,9 @@ static const lo_option option_table[] = {
     OPT_S(hessian_fd, "forward", "forward|central",
           "differences of the exact Jacobians for the exact Hessian: forward (one evaluation "
           "per colour) or central (two, more accurate)"),
+    OPT_S(node_cost_hessian, "exact", "exact|gauss-newton",
+          "Hessian of J_acl (the node cost): exact (differences of its gradient) or "
+          "gauss-newton (grad r grad r^T of its residuals F_ACL / c: positive semidefinite)"),
     OPT_S(mu_strategy, "adaptive", "monotone|adaptive", "IPOPT mu_strategy"),
     OPT_S(warm_start_mu_strategy, "monotone", "monotone|adaptive",
           "IPOPT mu_strategy of a warm start with multipliers (a later stage of a study or "

@@ -302,6 +302,106 @@ static void test_euler_structural(void)
     run_scheme(LO_SCHEME_BACKWARD_EULER, 1);
 }
 
+/* The Gauss-Newton form of J_acl (lo_ocp_hess_set_node_cost): with J_acl alone (weight w,
+ * sigma, no multipliers) the assembled Hessian must be sigma w sum_i wq_i sum_k grad_z r_k
+ * grad_z r_k^T, with grad_z r_k taken here by central differences of the residuals at each
+ * interval's collocation point (backward Euler: x_i, (x_i - x_{i-1}) / h, u_i), independently of
+ * the pattern and the scatter; the residuals must also reproduce the cost (1/2 sum r_k^2 = g and
+ * sum r_k grad r_k = grad g). Printed: the worst entry, and how far the exact form is from it. */
+static void test_gauss_newton(void)
+{
+    double *zp = malloc(sizeof(double) * NZ), *z = malloc(sizeof(double) * NZ);
+    random_z(0.03, zp);
+    lo_ocp *o = NULL;
+    build(LO_SCHEME_BACKWARD_EULER, zp, &o);
+    ASSERT_TRUE(o != NULL);
+    lo_error err;
+    ASSERT_INT_EQ(lo_ocp_set_node_cost_residuals(o, 2, 2, lo_knee_acl_residuals, &err), 0);
+    const double w[5] = {0, 0, 3.0, 0, 0}, sigma = 1.7;
+    set_weights(o, w, zp);
+    random_z(-0.01, z);
+    double t[NN], wq[NN];
+    lo_ocp_grid_uniform(0.0, 0.04, NN, t, NULL);
+    for (int i = 1; i < NN; i++) {
+        double a = fmax(t[i - 1], 0.012), b = fmin(t[i], 0.025);
+        wq[i] = b > a ? b - a : 0.0;
+    }
+    double *G = calloc((size_t)NZ * NZ, sizeof(double)), *dr = malloc(sizeof(double) * 2 * NZ);
+    double worst_cost = 0;
+    for (int i = 1; i < NN; i++) {
+        if (!(wq[i] > 0)) continue;
+        double h = t[i] - t[i - 1], x[LO_NX], xd[LO_NX], r[2], rp[2], rm[2];
+        double rx[2 * LO_NX] = {0}, rxd[2 * LO_NX] = {0}, gx[LO_NX] = {0}, gxd[LO_NX] = {0}, g;
+        memcpy(x, z + i * NV, sizeof x);
+        for (int k = 0; k < LO_NX; k++)
+            xd[k] = (z[i * NV + k] - z[(i - 1) * NV + k]) / h;
+        ASSERT_INT_EQ(lo_knee_acl_residuals(&g_acl, 0, x, xd, NULL, r, rx, rxd, NULL), 0);
+        ASSERT_INT_EQ(lo_knee_acl_cost(&g_acl, 0, x, xd, NULL, &g, gx, gxd, NULL), 0);
+        worst_cost = fmax(worst_cost, fabs(0.5 * (r[0] * r[0] + r[1] * r[1]) - g) / (g + 1e-300));
+        for (int k = 0; k < LO_NX; k++) {
+            double sx = r[0] * rx[k] + r[1] * rx[LO_NX + k];
+            double sxd = r[0] * rxd[k] + r[1] * rxd[LO_NX + k];
+            worst_cost = fmax(worst_cost, fabs(sx - gx[k]) / (fabs(gx[k]) + 1e-12));
+            worst_cost = fmax(worst_cost, fabs(sxd - gxd[k]) / (fabs(gxd[k]) + 1e-12));
+        }
+        /* grad_z r over the two nodes of the interval, by central differences */
+        memset(dr, 0, sizeof(double) * 2 * NZ);
+        for (int v = (i - 1) * NV; v < (i + 1) * NV; v++) {
+            double zz[NZ], d = 1e-6 * (1 + fabs(z[v]));
+            double xs[LO_NX], xds[LO_NX];
+            for (int sgn = 0; sgn < 2; sgn++) {
+                memcpy(zz, z, sizeof zz);
+                zz[v] += sgn ? -d : d;
+                memcpy(xs, zz + i * NV, sizeof xs);
+                for (int k = 0; k < LO_NX; k++)
+                    xds[k] = (zz[i * NV + k] - zz[(i - 1) * NV + k]) / h;
+                ASSERT_INT_EQ(lo_knee_acl_residuals(&g_acl, 0, xs, xds, NULL, sgn ? rm : rp, NULL,
+                                                    NULL, NULL),
+                              0);
+            }
+            for (int k = 0; k < 2; k++)
+                dr[k * NZ + v] = (rp[k] - rm[k]) / (2 * d);
+        }
+        for (int k = 0; k < 2; k++)
+            for (int a = 0; a < NZ; a++)
+                for (int b = 0; b < NZ; b++)
+                    G[(size_t)a * NZ + b] += sigma * w[2] * wq[i] * dr[k * NZ + a] * dr[k * NZ + b];
+    }
+    fprintf(stderr, "   residuals against the cost: worst relative difference %.3g\n", worst_cost);
+    EXPECT_TRUE(worst_cost < 1e-12);
+    int hn = lo_ocp_hess_nnz(o), m = lo_ocp_ncon(o);
+    int *hr = malloc(sizeof(int) * hn), *hc = malloc(sizeof(int) * hn);
+    double *hv = malloc(sizeof(double) * hn), *zero = calloc((size_t)m, sizeof(double));
+    double *H = calloc((size_t)NZ * NZ, sizeof(double));
+    lo_ocp_hess_structure(o, hr, hc);
+    for (int mode = 0; mode < 2; mode++) {
+        ASSERT_INT_EQ(lo_ocp_hess_set_node_cost(o, mode ? LO_HESS_NODE_GAUSS_NEWTON
+                                                        : LO_HESS_NODE_EXACT),
+                      0);
+        ASSERT_INT_EQ(lo_ocp_eval_hessian(o, z, sigma, zero, hv), 0);
+        memset(H, 0, sizeof(double) * NZ * NZ);
+        for (int e = 0; e < hn; e++) {
+            H[(size_t)hr[e] * NZ + hc[e]] += hv[e];
+            if (hr[e] != hc[e]) H[(size_t)hc[e] * NZ + hr[e]] += hv[e];
+        }
+        double gmax = 0, worst = 0;
+        for (int e = 0; e < NZ * NZ; e++)
+            gmax = fmax(gmax, fabs(G[e]));
+        for (int e = 0; e < NZ * NZ; e++)
+            worst = fmax(worst, fabs(H[e] - G[e]) / (1e-5 * fabs(G[e]) + 1e-6 * gmax));
+        fprintf(stderr, "   J_acl %s Hessian against sum grad r grad r^T: worst |H - GN|/tol %.3g "
+                        "(largest GN entry %.3g)\n", mode ? "Gauss-Newton" : "exact", worst, gmax);
+        if (mode) EXPECT_TRUE(worst < 1.0);
+        else EXPECT_TRUE(worst > 1.0); /* the exact form has the r Hess r part */
+    }
+    EXPECT_INT_EQ(lo_ocp_hess_set_node_cost(o, (enum lo_hess_node)7), LO_EINVAL);
+    EXPECT_INT_EQ(lo_ocp_set_node_cost_residuals(o, 0, 2, lo_knee_acl_residuals, &err), LO_EINVAL);
+    EXPECT_INT_EQ(lo_ocp_set_node_cost_residuals(o, 2, 0, lo_knee_acl_residuals, &err), LO_EINVAL);
+    fprintf(stderr, "   %s\n", err.text);
+    free(hr), free(hc), free(hv), free(zero), free(H), free(G), free(dr), free(z), free(zp);
+    lo_ocp_destroy(o);
+}
+
 /* Bad input: a node-cost declaration names its problem. */
 static void test_errors(void)
 {
@@ -335,6 +435,7 @@ int main(void)
     TEST_RUN(test_euler_probed);
     TEST_RUN(test_midpoint_probed);
     TEST_RUN(test_euler_structural);
+    TEST_RUN(test_gauss_newton);
     TEST_RUN(test_errors);
     lo_model_destroy(g_model);
     return TEST_DONE();
