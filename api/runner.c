@@ -944,7 +944,11 @@ int lo_job_run(const lo_job *job, const lo_run_hooks *hooks, json_t **result, lo
         lo_solver_options so = job->solver;
         lo_ocp_guess m = k > 0 ? (lo_ocp_guess){NULL, NULL, prev.lambda, prev.zl, prev.zu}
                                : (lo_ocp_guess){NULL, NULL, s.wlambda, s.wzl, s.wzu};
-        if ((so.warm_start || so.stage_warm_start) && m.lambda && m.zl && m.zu) {
+        /* a later stage hands over only when stage_warm_start says so (without it, it starts
+         * as a cold one from the neighbour's primal solution, whatever warm_start says) */
+        int hand_over = k > 0 ? so.stage_warm_start : so.warm_start || so.stage_warm_start;
+        if (k > 0) so.warm_start = 0;
+        if (hand_over && m.lambda && m.zl && m.zu) {
             so.warm_start = 1;
             g.lambda = m.lambda;
             g.zl = m.zl;

@@ -12,7 +12,8 @@
 #                            [--solver JSON] [--report-only]
 #
 # Prints per start: status, iterations, CPU seconds, objective, peak ACL force right / left
-# [BW]; then the spread (max - min) / mean of each in per cent. Defaults: 5 starts, AMP 0.02.
+# [BW]; then the spread (max - min) / mean of each in per cent, and the median and range of the
+# iterations and CPU seconds. Defaults: 5 starts, AMP 0.02. Run it under `nice -n 10`.
 # Results land in --out (default /tmp/landopt-bench-coldstart).
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
@@ -78,6 +79,12 @@ def spread(k):
     v = [r[k] for r in rows if r[0] in ("optimal", "acceptable")]
     return 100 * (max(v) - min(v)) / (sum(v) / len(v)) if len(v) > 1 else float("nan")
 conv = sum(r[0] in ("optimal", "acceptable") for r in rows)
+its = sorted(r[1] for r in rows)
+cpu = sorted(r[2] for r in rows)
+if rows:
+    print(f"iterations: median {its[len(its) // 2]}, range {its[0]}-{its[-1]}; CPU s: median "
+          f"{cpu[len(cpu) // 2]:.1f}, range {cpu[0]:.1f}-{cpu[-1]:.1f}; CPU s per iteration: median "
+          f"{sorted(r[2] / max(1, r[1]) for r in rows)[len(rows) // 2]:.3f}")
 print(f"converged {conv} of {starts}; spread (max-min)/mean over the converged: objective "
       f"{spread(3):.2f} %, peak ACL right {spread(4):.2f} %, left {spread(5):.2f} %")
 PY

@@ -81,10 +81,14 @@ static const lo_option option_table[] = {
     OPT_D(warm_start_push, 1e-6, 1e-12, 0.5, "",
           "IPOPT warm_start_bound_push / _frac / _mult_bound_push, or bound_push / bound_frac "
           "of a warm start without multipliers"),
-    OPT_D(warm_start_mu_init, 1e-4, 1e-12, 1e3, "",
-          "IPOPT mu_init of a warm start with multipliers (the smaller of it and mu_init): a "
-          "converged neighbour's barrier level, not a cold start's; it acts only under "
-          "warm_start_mu_strategy monotone (IPOPT's adaptive strategy ignores mu_init)"),
+    OPT_D(warm_start_mu_init, 1e-5, 1e-12, 1e3, "",
+          "IPOPT mu_init of a warm start with multipliers (the smaller of it and mu_init); it acts "
+          "only under warm_start_mu_strategy monotone (IPOPT's adaptive strategy ignores "
+          "mu_init). 1e-5 is about where the monotone rule ends at tol 1e-4 (its floor "
+          "tol / (barrier_tol_factor + 1) = 9.1e-6), so the stage solves one barrier problem: "
+          "the study's ACL stage took 88 iterations in-process against 98 with 1e-4, the sweep's "
+          "0 -> 0.3 -> 1 stages 34 and 22 against 55 and 54; 1e-6 and 1e-7 took 159 and 228 "
+          "(bench/README.md, round 6)"),
     OPT_I(stage_warm_start, 1, 0, 1, "",
           "1: later stages of a study or sweep start from the previous stage's primal and dual "
           "solution (as warm_start 1 with its multipliers); 0: from its primal solution only, "
@@ -100,7 +104,10 @@ static const lo_option option_table[] = {
           "per colour) or central (two, more accurate)"),
     OPT_S(node_cost_hessian, "exact", "exact|gauss-newton",
           "Hessian of J_acl (the node cost): exact (differences of its gradient) or "
-          "gauss-newton (grad r grad r^T of its residuals F_ACL / c: positive semidefinite)"),
+          "gauss-newton (grad r grad r^T of its residuals F_ACL / c: positive semidefinite, "
+          "no inertia correction from J_acl, but only linear convergence near the end: the ACL "
+          "stage from the stored baseline took 131 iterations against 84 exact, "
+          "bench/README.md round 6)"),
     OPT_S(mu_strategy, "adaptive", "monotone|adaptive", "IPOPT mu_strategy"),
     OPT_S(warm_start_mu_strategy, "monotone", "monotone|adaptive",
           "IPOPT mu_strategy of a warm start with multipliers (a later stage of a study or "

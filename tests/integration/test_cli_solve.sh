@@ -151,6 +151,30 @@ assert abs(ob - oa) <= 1e-3 * abs(oa), (oa, ob)
 print("flight continued from its result: %d iterations after %d, objective %.6g -> %.6g" % (ib, ia, oa, ob))
 PY
 
+# --- stage_warm_start 0: a later stage of a sweep starts from its neighbour's primal solution
+#     only (no multipliers), also when the job itself is a warm start (warm_start 1); 1 (the
+#     default) hands the multipliers over
+for sws in 0 1; do
+python3 - "$T/flight.job.json" "$T/sweep$sws.job.json" "$sws" <<'PY'
+import json, sys
+j = json.load(open(sys.argv[1]))
+j["process"] = "sweep"
+j["inputs"]["warm_start"] = {"job": "flight"}
+j["inputs"]["sweep"] = {"weights": [0, 0]}
+j["inputs"]["solver"].update({"warm_start": 1, "stage_warm_start": int(sys.argv[3])})
+json.dump(j, open(sys.argv[2], "w"))
+PY
+set +e; "$B" solve "$T/sweep$sws.job.json" -o "$T/sweep$sws.json" --quiet 2> "$T/sweep$sws.err"; rc=$?; set -e
+[ $rc = 0 ] || fail "the sweep with stage_warm_start $sws exited $rc: $(tail -4 "$T/sweep$sws.err")"
+python3 - "$T/sweep$sws.json" "$sws" <<'PY'
+import json, sys
+d = json.load(open(sys.argv[1])); sws = int(sys.argv[2])
+w = [st["solver"]["warm_multipliers"] for st in d["stages"]]
+print("sweep, stage_warm_start %d: multipliers handed over per stage %s" % (sws, w))
+assert w == [True, bool(sws)], w
+PY
+done
+
 # --- warm start by job id, initial posture held to the baseline's
 cat > "$T/acl.job.json" <<'J'
 {"process": "minimize_acl",
