@@ -274,6 +274,7 @@ typedef struct skier_run {
      * first stage; NULL when the start has none or differs */
     double *wlambda, *wzl, *wzu;
     int warm_multipliers_used; /* the stage being written started from them */
+    double continuation_w;     /* its intermediate ACL weight (solve_continued), or 0: none */
 } skier_run;
 
 static void skier_cleanup(skier_run *s)
@@ -649,6 +650,55 @@ static json_t *verify(skier_run *s, const lo_ocp_result *r, int start)
     return ver;
 }
 
+/* A later stage (its weight w, its neighbour's w0; the ACL term already at w), solved through
+ * the intermediate weight w0 + f (w - w0) = f w when solver.stage_continuation f > 0, the
+ * stage starts from its neighbour's multipliers and that neighbour is the baseline (w0 = 0: the
+ * step away from it is the long one; the steps of a sweep between nonzero weights are not split,
+ * not measured): the second solve starts from the first's primal and dual solution
+ * (bench/README.md, round 6: the study's ACL stage 88 -> 83 iterations, 15.2 -> 11.3 s CPU;
+ * noisy landing 97 -> 73, 16.2 -> 9.8 s). *r gets the last solve
+ * with the iterations and times of both; an intermediate solve that ends failed or infeasible
+ * is dropped (the stage then starts from its neighbour as without continuation). */
+static int solve_continued(skier_run *s, const lo_solver_options *so, const lo_ocp_guess *g,
+                           double w0, double w, double factor, run_ctx *c, lo_ocp_result *r,
+                           lo_error *err)
+{
+    double f = so->stage_continuation;
+    s->continuation_w = 0;
+    if (!(f > 0) || !g->lambda || s->acl_term < 0 || w0 != 0 || !(w > 0))
+        return lo_ocp_solve(s->ocp, so, g, on_iteration, c, NULL, r, err);
+    lo_ocp_result mid;
+    memset(&mid, 0, sizeof mid);
+    s->continuation_w = w0 + f * (w - w0);
+    int rc = lo_ocp_set_weight(s->ocp, s->acl_term, s->continuation_w * factor, err);
+    if (!rc) rc = lo_ocp_solve(s->ocp, so, g, on_iteration, c, NULL, &mid, err);
+    if (!rc && c->cancelled) {
+        *r = mid; /* a cancelled stage ends here */
+        return lo_ocp_set_weight(s->ocp, s->acl_term, w * factor, err);
+    }
+    if (!rc) rc = lo_ocp_set_weight(s->ocp, s->acl_term, w * factor, err);
+    if (rc) {
+        lo_ocp_result_cleanup(&mid);
+        return rc;
+    }
+    lo_ocp_guess g2 = *g;
+    if (lo_result_status_ok(lo_ocp_status_name(mid.status)) || mid.status == LO_OCP_NOT_CONVERGED) {
+        memcpy(s->gx, mid.x, (size_t)s->n * LO_NX * sizeof(double));
+        memcpy(s->gu, mid.u, (size_t)s->n * LO_NU * sizeof(double));
+        g2 = (lo_ocp_guess){s->gx, s->gu, mid.lambda, mid.zl, mid.zu};
+    }
+    rc = lo_ocp_solve(s->ocp, so, &g2, on_iteration, c, NULL, r, err);
+    if (!rc) {
+        r->iterations += mid.iterations;
+        r->wall_s += mid.wall_s;
+        r->eval_s += mid.eval_s;
+        r->solver_s += mid.solver_s;
+        r->cpu_s += mid.cpu_s;
+    }
+    lo_ocp_result_cleanup(&mid);
+    return rc;
+}
+
 /* The document of one stage from the solver's result. */
 /* What the tracking data ask of the model (feasibility.h), as the result reports it: a check
  * of the data alone, so a solve that deviates from them can be read against it. */
@@ -785,6 +835,8 @@ static json_t *stage_document(skier_run *s, const lo_ocp_result *r, const char *
     json_object_set_new(d, "solver", solver_json(r));
     json_object_set_new(json_object_get(d, "solver"), "warm_multipliers",
                         json_boolean(s->warm_multipliers_used));
+    json_object_set_new(json_object_get(d, "solver"), "continuation_weight",
+                        s->continuation_w > 0 ? jnum(s->continuation_w) : json_null());
     /* the final multipliers: a later job warm-started from this result on the same grid
      * continues the converged solution instead of re-converging (issue 12) */
     if (r->lambda && r->zl && r->zu) {
@@ -955,7 +1007,9 @@ int lo_job_run(const lo_job *job, const lo_run_hooks *hooks, json_t **result, lo
             g.zu = m.zu;
         }
         s.warm_multipliers_used = g.lambda != NULL;
-        rc = lo_ocp_solve(s.ocp, &so, &g, on_iteration, &rc_, NULL, &r, err);
+        rc = k > 0 ? solve_continued(&s, &so, &g, job->sweep[k - 1], job->sweep[k],
+                                     lo_job_acl_factor(&job->s), &rc_, &r, err)
+                   : lo_ocp_solve(s.ocp, &so, &g, on_iteration, &rc_, NULL, &r, err);
         lo_ocp_result_cleanup(&prev);
         if (rc) {
             lo_error_map_pointer(err, guess_pointers);

@@ -60,6 +60,8 @@ typedef struct lo_solver_options {
     double warm_start_push;          /* warm_start_bound_push and warm_start_mult_bound_push [-] */
     double warm_start_mu_init;       /* mu_init of a warm start with multipliers (the smaller of
                                         it and mu_init) [-] */
+    double stage_continuation;       /* f in [0, 1): a later stage from w0 = 0 to w > 0 is
+                                        solved at f w first (api/runner.c; 0: off) */
     int stage_warm_start;            /* 1: later stages of a study or sweep start from the
                                         previous stage's primal and dual solution (api/runner.c) */
     char hessian_approximation[LO_SOLVER_STR_MAX]; /* "exact" | "limited-memory" */

@@ -93,6 +93,13 @@ static const lo_option option_table[] = {
           "1: later stages of a study or sweep start from the previous stage's primal and dual "
           "solution (as warm_start 1 with its multipliers); 0: from its primal solution only, "
           "with a cold start's pushes and barrier"),
+    OPT_D(stage_continuation, 0.3, 0, 0.99, "",
+          "f: a later stage of a study or sweep that starts from w = 0 (the baseline) with its "
+          "multipliers and has an ACL weight w > 0 is solved at f w first, then at w from that "
+          "solution (the stage's iterations and times are the sum; solver.continuation_weight "
+          "names f w); 0: in one solve. 0.3: the study's ACL stage 83 iterations, 11.3 s CPU "
+          "against 88, 15.2 s; the noisy landing's 73, 9.8 s against 97, 16.2 s; 0.1 and 0.5 "
+          "took 113 and 100 against 83 from a stored baseline (bench/README.md, round 6)"),
     OPT_S(hessian_approximation, "exact", "exact|limited-memory",
           "IPOPT hessian_approximation: exact, the Hessian of the Lagrangian from "
           "core/ocp_hessian.c (differences of the exact Jacobians over a colouring; the study's "

@@ -175,6 +175,29 @@ assert w == [True, bool(sws)], w
 PY
 done
 
+# --- stage_continuation: a later stage from w = 0 to w > 0 is solved at f w first (the stage
+#     document names it); a step between nonzero weights in one solve
+python3 - "$T/flight.job.json" "$T/cont.job.json" <<'PY'
+import json, sys
+j = json.load(open(sys.argv[1]))
+j["process"] = "sweep"
+j["inputs"]["warm_start"] = {"job": "flight"}
+j["inputs"]["sweep"] = {"weights": [0, 1, 2]}
+j["inputs"]["solver"].update({"stage_continuation": 0.3})
+json.dump(j, open(sys.argv[2], "w"))
+PY
+set +e; "$B" solve "$T/cont.job.json" -o "$T/cont.json" --quiet 2> "$T/cont.err"; rc=$?; set -e
+[ $rc = 0 ] || fail "the sweep with stage_continuation exited $rc: $(tail -4 "$T/cont.err")"
+python3 - "$T/cont.json" <<'PY'
+import json, sys
+d = json.load(open(sys.argv[1]))
+c = [st["solver"]["continuation_weight"] for st in d["stages"]]
+print("sweep 0, 1, 2 with stage_continuation 0.3: intermediate weights %s, statuses %s"
+      % (c, [st["status"] for st in d["stages"]]))
+assert c[0] is None and abs(c[1] - 0.3) < 1e-12 and c[2] is None, c
+assert all(st["status"] in ("optimal", "acceptable") for st in d["stages"])
+PY
+
 # --- warm start by job id, initial posture held to the baseline's
 cat > "$T/acl.job.json" <<'J'
 {"process": "minimize_acl",
