@@ -80,16 +80,18 @@ typedef struct run_ctx {
     int stage_index, stage_count;
     double t_start;
     int cancelled;
+    int iter_offset; /* iterations of a stage's earlier solves (solve_continued) */
 } run_ctx;
 
 static int on_iteration(void *vctx, const lo_ocp_progress *p)
 {
     run_ctx *c = vctx;
     if (c->hooks && c->hooks->progress) {
-        lo_progress e = {c->stage,     c->stage_index,       c->stage_count,
-                         p->iteration, p->objective,         p->inf_pr,
-                         p->inf_du,    lo_mono() - c->t_start, 0.0};
-        double within = p->iteration / (p->iteration + 100.0);
+        int it = p->iteration + c->iter_offset;
+        lo_progress e = {c->stage,   c->stage_index,       c->stage_count,
+                         it,         p->objective,         p->inf_pr,
+                         p->inf_du,  lo_mono() - c->t_start, 0.0};
+        double within = it / (it + 100.0);
         e.fraction = (c->stage_index + within) / c->stage_count;
         c->hooks->progress(c->hooks->ctx, &e);
     }
@@ -687,7 +689,9 @@ static int solve_continued(skier_run *s, const lo_solver_options *so, const lo_o
         memcpy(s->gu, mid.u, (size_t)s->n * LO_NU * sizeof(double));
         g2 = (lo_ocp_guess){s->gx, s->gu, mid.lambda, mid.zl, mid.zu};
     }
+    c->iter_offset = mid.iterations; /* the stage's progress goes on counting */
     rc = lo_ocp_solve(s->ocp, so, &g2, on_iteration, c, NULL, r, err);
+    c->iter_offset = 0;
     if (!rc) {
         r->iterations += mid.iterations;
         r->wall_s += mid.wall_s;
@@ -914,7 +918,7 @@ static json_t *comparison(json_t *stages)
 int lo_job_run(const lo_job *job, const lo_run_hooks *hooks, json_t **result, lo_error *err)
 {
     *result = NULL;
-    run_ctx rc_ = {hooks, "", 0, 1, lo_mono(), 0};
+    run_ctx rc_ = {hooks, "", 0, 1, lo_mono(), 0, 0};
     if (job->process == LO_PROC_SELFTEST) return run_selftest(job, &rc_, result, err);
 
     skier_run s;
