@@ -756,6 +756,14 @@ static int interval_fd(lo_ocp *o, struct ocp_hess *h, double tc, const double *l
     return 0;
 }
 
+/* Residual k's derivative along entry a of p = (x, xdot, u), from the residual function's three
+ * row blocks gx[nr * nx], gxd[nr * nx], gu[nr * nu]. */
+static double residual_grad(const double *gx, const double *gxd, const double *gu, int nx, int nu,
+                            int k, int a)
+{
+    return a < nx ? gx[k * nx + a] : a < 2 * nx ? gxd[k * nx + a - nx] : gu[k * nu + a - 2 * nx];
+}
+
 /* H_p += cs sum_k grad r_k grad r_k^T for a node cost in residual form, at h->p (the
  * Gauss-Newton Hessian of cs 1/2 sum r_k^2). Every product entry lies in the declared rows'
  * structural product, hence in the pattern; one outside it is an internal error. */
@@ -770,19 +778,16 @@ static int gauss_newton(lo_ocp *o, struct ocp_hess *h, double tc, const ocp_term
         /* residual k's gradient over p = (x, xdot, u), its nonzeros */
         int nz = 0;
         for (int a = 0; a < np; a++) {
-            double v = a < nx ? gx[k * nx + a] : a < 2 * nx ? gxd[k * nx + a - nx]
-                                                             : gu[k * nu + a - 2 * nx];
+            double v = residual_grad(gx, gxd, gu, nx, nu, k, a);
             if (!isfinite(v)) return LO_EDOMAIN;
             if (v != 0) h->rnz[nz++] = a;
         }
         for (int q = 0; q < nz; q++) {
             int a = h->rnz[q];
-            double va = a < nx ? gx[k * nx + a] : a < 2 * nx ? gxd[k * nx + a - nx]
-                                                              : gu[k * nu + a - 2 * nx];
+            double va = residual_grad(gx, gxd, gu, nx, nu, k, a);
             for (int s = 0; s <= q; s++) {
                 int b = h->rnz[s];
-                double vb = b < nx ? gx[k * nx + b] : b < 2 * nx ? gxd[k * nx + b - nx]
-                                                                  : gu[k * nu + b - 2 * nx];
+                double vb = residual_grad(gx, gxd, gu, nx, nu, k, b);
                 int e = h->pidx[(size_t)a * np + b]; /* a >= b: rnz is increasing */
                 if (e < 0) return LO_EINTERNAL;
                 h->hp[e] += cs * va * vb;
