@@ -256,6 +256,20 @@ static void warm_start_from_another_grid_is_interpolated(void)
     json_decref(da);
 }
 
+/* Parses and runs a job document (d stays the caller's); the result, or NULL with the error
+ * printed under `who`. */
+static json_t *run_doc(const json_t *d, const char *who)
+{
+    lo_job *j = NULL;
+    lo_error err;
+    json_t *r = NULL;
+    int rc = lo_job_parse(NULL, d, NULL, &j, &err);
+    if (!rc) rc = lo_job_run(j, NULL, &r, &err);
+    if (rc) fprintf(stderr, "%s: %s: %s\n", who, err.pointer, err.text);
+    lo_job_destroy(j);
+    return rc ? NULL : r;
+}
+
 /* Runs a track job of `nodes` nodes on [-0.1, t1] s (max_iter 0: the result is its guess) with
  * the given model overrides (NULL: none) and warm start result (NULL: none). */
 static json_t *run_track(int nodes, double t1, json_t *model, json_t *warm)
@@ -265,13 +279,7 @@ static json_t *run_track(int nodes, double t1, json_t *model, json_t *warm)
     json_t *in = json_object_get(d, "inputs");
     if (model) json_object_set_new(in, "model", model);
     if (warm) json_object_set_new(in, "warm_start", json_pack("{s:O}", "result", warm));
-    lo_job *j = NULL;
-    lo_error err;
-    json_t *r = NULL;
-    int rc = lo_job_parse(NULL, d, NULL, &j, &err);
-    if (!rc) rc = lo_job_run(j, NULL, &r, &err);
-    if (rc) fprintf(stderr, "run_track: %s: %s\n", err.pointer, err.text);
-    lo_job_destroy(j);
+    json_t *r = run_doc(d, "run_track");
     json_decref(d);
     return r;
 }
@@ -354,13 +362,8 @@ static void refinement_window_is_the_jobs(void)
             json_object_set_new(g, "refine_before_s", json_real(win[v][0]));
             json_object_set_new(g, "refine_after_s", json_real(win[v][1]));
         }
-        lo_job *j = NULL;
-        lo_error err;
-        json_t *r = NULL;
-        int rc = lo_job_parse(NULL, d, NULL, &j, &err);
-        if (!rc) rc = lo_job_run(j, NULL, &r, &err);
-        if (rc) fprintf(stderr, "%s: %s\n", err.pointer, err.text);
-        ASSERT_INT_EQ(rc, 0);
+        json_t *r = run_doc(d, "refinement_window_is_the_jobs");
+        ASSERT_TRUE(r != NULL);
         json_t *t = json_object_get(r, "time");
         ASSERT_INT_EQ(json_array_size(t), 21);
         double hin = INFINITY, hin_max = 0, hout = 0, hout_min = INFINITY;
@@ -391,7 +394,6 @@ static void refinement_window_is_the_jobs(void)
                     v ? 0.1 : win[v][1], 1e-12);
         if (!v) EXPECT_TRUE(first_dense[v] >= -0.05 - 1e-12 && first_dense[v] < -0.05 + hout);
         json_decref(r);
-        lo_job_destroy(j);
         json_decref(d);
     }
     EXPECT_TRUE(first_dense[1] > first_dense[0] + 0.03);
