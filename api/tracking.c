@@ -792,6 +792,24 @@ static int map_header(char **fields, int nf, int line, header_map *hm, const cha
     return 0;
 }
 
+/* The last step of a file reader: the data's units against what the file declares (decl), and
+ * the header's style and ignored columns into the result; frees *out on a units error. rc is
+ * the reader's status so far (returned as it is when nonzero). */
+static int finish_read(int rc, lo_tracking **out, const unit_decl *decl, const header_map *hm,
+                       const char *pointer, lo_error *err)
+{
+    if (rc) return rc;
+    if ((rc = check_units(*out, decl, pointer, err))) {
+        lo_tracking_destroy(*out);
+        *out = NULL;
+        return rc;
+    }
+    snprintf((*out)->style, sizeof(*out)->style, "%s", hm->style);
+    snprintf((*out)->ignored, sizeof(*out)->ignored, "%s", hm->ignored);
+    return 0;
+}
+
+
 /* -------------------------------------------------------------------------- CSV and .mot */
 
 int lo_tracking_parse_csv_ex(const char *text, size_t len, int angle_unit_deg, int unit_given,
@@ -923,14 +941,7 @@ int lo_tracking_parse_csv_ex(const char *text, size_t len, int angle_unit_deg, i
     if (!rc)
         rc = read_rows(&r, buf, delim, nf, cols, scale, cnames, pointer, max_samples, "csv", out,
                        err);
-    if (!rc && (rc = check_units(*out, decl, pointer, err))) {
-        lo_tracking_destroy(*out);
-        *out = NULL;
-    }
-    if (!rc) {
-        snprintf((*out)->style, sizeof(*out)->style, "%s", hm.style);
-        snprintf((*out)->ignored, sizeof(*out)->ignored, "%s", hm.ignored);
-    }
+    rc = finish_read(rc, out, decl, &hm, pointer, err);
     free(namebuf);
     free(buf);
     free(units);
@@ -1040,14 +1051,7 @@ int lo_tracking_parse_mot_ex(const char *text, size_t len, const json_t *columns
         rc = read_rows(&r, buf, strchr(text, '\t') ? '\t' : ' ', nf, cols, scale, cnames, pointer,
                        max_samples, "mot", out, err);
     }
-    if (!rc && (rc = check_units(*out, decl, pointer, err))) {
-        lo_tracking_destroy(*out);
-        *out = NULL;
-    }
-    if (!rc) {
-        snprintf((*out)->style, sizeof(*out)->style, "%s", hm.style);
-        snprintf((*out)->ignored, sizeof(*out)->ignored, "%s", hm.ignored);
-    }
+    rc = finish_read(rc, out, decl, &hm, pointer, err);
     free(namebuf);
     free(buf);
     free(decl);
