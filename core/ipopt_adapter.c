@@ -331,9 +331,13 @@ static void solve_heap(int during)
 #endif
 }
 
-static int set_options(IpoptProblem p, const lo_solver_options *o, int have_mult)
+static int set_options(IpoptProblem p, const lo_solver_options *o, int have_mult, int nodes)
 {
     int bad = 0;
+    /* the objective per node on the n_ref-node grid's scale (solver_options.c) */
+    if (o->objective_scaling_nodes >= 2)
+        bad |= add_num(p, "obj_scaling_factor",
+                       (double)(nodes - 1) / (double)(o->objective_scaling_nodes - 1));
     bad |= add_str(p, "sb", "yes"); /* no banner */
     bad |= add_int(p, "print_level", o->print_level);
     bad |= add_str(p, "hessian_approximation", o->hessian_approximation);
@@ -389,18 +393,54 @@ static void lambda_rows(const lo_ocp *ocp, double *lambda, int to_residual)
         lambda[k] = to_residual ? lambda[k] * inv[k % nf] : lambda[k] / inv[k % nf];
 }
 
-/* guess_perturbation: z_k += amp nominal_v U(-1, 1) for every free variable, clipped to its
- * bounds; a 64-bit LCG seeded by `seed`, so the same seed gives the same start everywhere. */
-static void perturb_guess(const lo_ocp *ocp, double *z, double amp, int seed)
+/* a 64-bit LCG step: the next uniform number in [-1, 1) */
+static double lcg_uniform(unsigned long long *s)
+{
+    *s = *s * 6364136223846793005ull + 1442695040888963407ull;
+    return (double)(*s >> 11) / 9007199254740992.0 * 2.0 - 1.0;
+}
+
+/* guess_perturbation, seeded by `seed`, so the same seed gives the same start everywhere; every
+ * free variable is clipped to its bounds.
+ * - shape "nodes" (rounds 3-6): z_k += amp nominal_v U(-1, 1), independently at every node. Not
+ *   mesh-independent: at 2N nodes the same noise gives twice the noise in the difference
+ *   quotients (x_i - x_(i-1)) / h of the dynamics rows, on twice as many nodes.
+ * - shape "modes": variable v moves by amp nominal_v s_v(tau), tau = (t - t_0) / (t_(n-1) - t_0),
+ *   s_v(tau) = (1 / M) sum_(m = 1..M) a_vm sin(m pi tau + phi_vm), a_vm U(-1, 1), phi_vm
+ *   U(-pi, pi), M = LO_GUESS_MODES: the same smooth function of time on every grid (the
+ *   coefficients depend on the seed and v only), so N and 2N nodes start from the same
+ *   perturbed trajectory sampled at their own nodes; |s_v| <= 1 as with "nodes". */
+#define LO_GUESS_MODES 3
+static void perturb_guess(const lo_ocp *ocp, double *z, double amp, int seed, int modes)
 {
     const double *lo = lo_ocp_lower(ocp), *hi = lo_ocp_upper(ocp), *nom = lo_ocp_var_nominal(ocp);
     int nvar = lo_ocp_nvar(ocp), nv = lo_ocp_dae(ocp)->nx + lo_ocp_dae(ocp)->nu;
     unsigned long long s = 0x2545F4914F6CDD1Dull ^ (unsigned long long)seed;
-    for (int k = 0; k < nvar; k++) {
-        s = s * 6364136223846793005ull + 1442695040888963407ull;
-        double r = (double)(s >> 11) / 9007199254740992.0 * 2.0 - 1.0;
-        if (lo[k] == hi[k]) continue;
-        z[k] = fmin(hi[k], fmax(lo[k], z[k] + amp * nom[k % nv] * r));
+    if (!modes) {
+        for (int k = 0; k < nvar; k++) {
+            double r = lcg_uniform(&s);
+            if (lo[k] == hi[k]) continue;
+            z[k] = fmin(hi[k], fmax(lo[k], z[k] + amp * nom[k % nv] * r));
+        }
+        return;
+    }
+    const double *t = lo_ocp_times(ocp), pi = 3.14159265358979323846;
+    int n = lo_ocp_nodes(ocp);
+    double span = t[n - 1] - t[0];
+    for (int v = 0; v < nv; v++) {
+        double a[LO_GUESS_MODES], phi[LO_GUESS_MODES];
+        for (int m = 0; m < LO_GUESS_MODES; m++) {
+            a[m] = lcg_uniform(&s);
+            phi[m] = pi * lcg_uniform(&s);
+        }
+        for (int i = 0; i < n; i++) {
+            int k = i * nv + v;
+            if (k >= nvar || lo[k] == hi[k]) continue;
+            double tau = (t[i] - t[0]) / span, sv = 0;
+            for (int m = 0; m < LO_GUESS_MODES; m++)
+                sv += a[m] * sin((m + 1) * pi * tau + phi[m]);
+            z[k] = fmin(hi[k], fmax(lo[k], z[k] + amp * nom[v] * sv / LO_GUESS_MODES));
+        }
     }
 }
 
@@ -531,7 +571,8 @@ int lo_ocp_solve(lo_ocp *ocp, const lo_solver_options *o, const lo_ocp_guess *gu
         }
     }
     lo_ocp_set_row_scaling(ocp, strcmp(o->constraint_scaling, "physical") == 0);
-    if (o->guess_perturbation > 0) perturb_guess(ocp, z, o->guess_perturbation, o->guess_seed);
+    if (o->guess_perturbation > 0) perturb_guess(ocp, z, o->guess_perturbation, o->guess_seed,
+                      strcmp(o->guess_perturbation_shape, "modes") == 0);
     if (have_mult) {
         memcpy(res->lambda, guess->lambda, (size_t)m * sizeof(double));
         memcpy(res->zl, guess->zl, (size_t)nvar * sizeof(double));
@@ -581,7 +622,7 @@ int lo_ocp_solve(lo_ocp *ocp, const lo_solver_options *o, const lo_ocp_guess *gu
         lo_ocp_result_cleanup(res);
         return lo_error_set(err, LO_ESOLVER, "", "IPOPT could not create the problem");
     }
-    if (set_options(p, o, have_mult)) {
+    if (set_options(p, o, have_mult, lo_ocp_nodes(ocp))) {
         FreeIpoptProblem(p);
         solve_free(z, g, &c);
         lo_ocp_result_cleanup(res);

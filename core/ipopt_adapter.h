@@ -52,6 +52,7 @@ typedef struct lo_solver_options {
     double bound_frac;               /* bound_frac [-] */
     double mu_init;                  /* mu_init [-] */
     double nlp_scaling_max_gradient; /* nlp_scaling_max_gradient [-] */
+    int objective_scaling_nodes;     /* n_ref: obj_scaling_factor (N - 1) / (n_ref - 1); 0 off */
     double guess_perturbation;       /* relative size of a seeded perturbation of the initial
                                         guess (cold-start studies), in nominal variable sizes [-] */
     int guess_seed;                  /* its seed [-] */
@@ -67,6 +68,7 @@ typedef struct lo_solver_options {
     char hessian_approximation[LO_SOLVER_STR_MAX]; /* "exact" | "limited-memory" */
     char hessian_fd[LO_SOLVER_STR_MAX];            /* "forward" | "central" */
     char node_cost_hessian[LO_SOLVER_STR_MAX];     /* "exact" | "gauss-newton" (J_acl) */
+    char guess_perturbation_shape[LO_SOLVER_STR_MAX]; /* "modes" | "nodes" (ipopt_adapter.c) */
     char mu_strategy[LO_SOLVER_STR_MAX];        /* "monotone" | "adaptive" */
     char warm_start_mu_strategy[LO_SOLVER_STR_MAX]; /* mu_strategy of a warm start with
                                                      * multipliers: "monotone" | "adaptive" */

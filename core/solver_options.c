@@ -69,12 +69,23 @@ static const lo_option option_table[] = {
           "e.g. 1e-4, for warm starts)"),
     OPT_D(nlp_scaling_max_gradient, 100, 1e-6, 1e10, "",
           "IPOPT nlp_scaling_max_gradient: gradient-based scaling target"),
+    OPT_I(objective_scaling_nodes, 0, 0, 1000000, "",
+          "n_ref: IPOPT's objective is multiplied by (N - 1) / (n_ref - 1) on an N-node grid "
+          "(obj_scaling_factor, on top of nlp_scaling_method), so that the objective, a mean "
+          "over time whose gradient and Hessian per node shrink with the step h, weighs the "
+          "same per node against IPOPT's barrier, its Hessian regularisation and its tolerances "
+          "on every grid; exactly 1 at N = n_ref; 0: off"),
     OPT_D(guess_perturbation, 0, 0, 1, "",
           "seeded perturbation of the initial guess: every free variable moves by up to this "
           "fraction of its nominal size (1 m, 1 rad, 10 rad/s, 1 for activations and "
-          "excitations), uniformly at random, clipped to its bounds; 0: none (cold-start "
-          "spread, bench/bench_coldstart.sh)"),
+          "excitations), at random in the shape guess_perturbation_shape, clipped to its "
+          "bounds; 0: none (cold-start spread, bench/bench_coldstart.sh)"),
     OPT_I(guess_seed, 1, 0, 1000000000, "", "seed of guess_perturbation"),
+    OPT_S(guess_perturbation_shape, "modes", "modes|nodes",
+          "shape of guess_perturbation: modes, per variable the same smooth function of time "
+          "on every grid (three random sine modes over the grid's span, sampled at the nodes; "
+          "N and 2N nodes start from the same trajectory); nodes, independent noise at every "
+          "node (rounds 3-6: at 2N nodes twice the noise in the difference quotients)"),
     OPT_I(warm_start, 0, 0, 1, "",
           "1: warm start: warm_start_init_point yes when multipliers are given, and the start is "
           "pushed from its bounds by only warm_start_push"),
@@ -162,5 +173,9 @@ int lo_solver_options_validate(const lo_solver_options *o, lo_error *err)
         int rc = lo_option_check(&t[k], o, t[k].max, ptr, err);
         if (rc) return rc;
     }
+    if (o->objective_scaling_nodes == 1)
+        return lo_error_set(err, LO_EINVAL, "/objective_scaling_nodes",
+                            "objective_scaling_nodes must be 0 (off) or a node count of at "
+                            "least 2, not 1");
     return 0;
 }
