@@ -406,10 +406,12 @@ static double lcg_uniform(unsigned long long *s)
  *   mesh-independent: at 2N nodes the same noise gives twice the noise in the difference
  *   quotients (x_i - x_(i-1)) / h of the dynamics rows, on twice as many nodes.
  * - shape "modes": variable v moves by amp nominal_v s_v(tau), tau = (t - t_0) / (t_(n-1) - t_0),
- *   s_v(tau) = (1 / M) sum_(m = 1..M) a_vm sin(m pi tau + phi_vm), a_vm U(-1, 1), phi_vm
- *   U(-pi, pi), M = LO_GUESS_MODES: the same smooth function of time on every grid (the
- *   coefficients depend on the seed and v only), so N and 2N nodes start from the same
- *   perturbed trajectory sampled at their own nodes; |s_v| <= 1 as with "nodes". */
+ *   s_v(tau) = (1 / 2M) sum_(m = 1..M) a_vm (sin(m pi tau + phi_vm) - sin(phi_vm)), a_vm
+ *   U(-1, 1), phi_vm U(-pi, pi), M = LO_GUESS_MODES: the same smooth function of time on every
+ *   grid (the coefficients depend on the seed and v only), so N and 2N nodes start from the
+ *   same perturbed trajectory sampled at their own nodes; |s_v| <= 1 as with "nodes". s_v(0) =
+ *   0: node 0's values are mostly fixed (the initial posture), and a jump between a fixed node 0
+ *   and a moved node 1 would again put amp nominal / h into the first interval's quotient. */
 #define LO_GUESS_MODES 3
 static void perturb_guess(const lo_ocp *ocp, double *z, double amp, int seed, int modes)
 {
@@ -438,8 +440,8 @@ static void perturb_guess(const lo_ocp *ocp, double *z, double amp, int seed, in
             if (k >= nvar || lo[k] == hi[k]) continue;
             double tau = (t[i] - t[0]) / span, sv = 0;
             for (int m = 0; m < LO_GUESS_MODES; m++)
-                sv += a[m] * sin((m + 1) * pi * tau + phi[m]);
-            z[k] = fmin(hi[k], fmax(lo[k], z[k] + amp * nom[v] * sv / LO_GUESS_MODES));
+                sv += a[m] * (sin((m + 1) * pi * tau + phi[m]) - sin(phi[m]));
+            z[k] = fmin(hi[k], fmax(lo[k], z[k] + amp * nom[v] * sv / (2 * LO_GUESS_MODES)));
         }
     }
 }

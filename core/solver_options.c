@@ -83,8 +83,8 @@ static const lo_option option_table[] = {
     OPT_I(guess_seed, 1, 0, 1000000000, "", "seed of guess_perturbation"),
     OPT_S(guess_perturbation_shape, "modes", "modes|nodes",
           "shape of guess_perturbation: modes, per variable the same smooth function of time "
-          "on every grid (three random sine modes over the grid's span, sampled at the nodes; "
-          "N and 2N nodes start from the same trajectory); nodes, independent noise at every "
+          "on every grid (three random sine modes over the grid's span, zero at its start, "
+          "sampled at the nodes; N and 2N nodes start from the same trajectory); nodes, independent noise at every "
           "node (rounds 3-6: at 2N nodes twice the noise in the difference quotients)"),
     OPT_I(warm_start, 0, 0, 1, "",
           "1: warm start: warm_start_init_point yes when multipliers are given, and the start is "

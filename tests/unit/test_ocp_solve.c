@@ -11,9 +11,16 @@
  *    is second order: its averaged controls must match u(t) at the interval midpoints.
  * 2. The single muscle lifts its hanging mass by 2 cm and holds it (tracking + effort): the
  *    solve must converge, track the target, and its activations stay in [0, 1].
+ * 3. guess_perturbation's shapes (issue 12, N against 2N): the start after 0 iterations on 21
+ *    and 41 nodes of the double integrator (the 21 nodes are every second of the 41). "modes"
+ *    must give the same perturbation at the shared node times (one function of time), so the
+ *    largest difference quotient dx/h stays the same; "nodes" (independent noise per node)
+ *    differs there and its difference quotients grow with the number of nodes.
  */
 #include <math.h>
+#include <stdio.h>
 #include <stdlib.h>
+#include <string.h>
 #include <time.h>
 
 #include "ipopt_adapter.h"
@@ -197,10 +204,82 @@ static void test_muscle_lift(void)
     lo_ocp_destroy(o);
 }
 
+/* the start of a 0-iteration solve of the double integrator on n nodes of [0, 1] from the
+ * straight line, perturbed by amp in shape `shape`: x[2 n] (theta, omega), 0 or -1 */
+static int perturbed_start(int n, const char *shape, double amp, double *x)
+{
+    lo_pendulum p;
+    lo_dae d;
+    double t[N];
+    lo_pendulum_default(&p);
+    p.gravity = 0.0;
+    lo_ocp *o = NULL;
+    if (lo_pendulum_dae(&p, &d, NULL) || lo_ocp_grid_uniform(0.0, 1.0, n, t, NULL) ||
+        lo_ocp_create(&d, n, t, LO_SCHEME_BACKWARD_EULER, &o, NULL))
+        return -1;
+    int u = 2, rc = lo_ocp_add_effort(o, "effort", 1.0, 1, &u, NULL) < 0;
+    rc |= lo_ocp_set_bounds(o, -1, u, -1.0, 1.0, NULL);
+    rc |= lo_ocp_fix(o, 0, 0, 0.0, NULL) | lo_ocp_fix(o, 0, 1, 0.0, NULL);
+    double x0[N * 2] = {0}, u0[N] = {0};
+    for (int k = 0; k < n; k++)
+        x0[2 * k] = t[k];
+    lo_solver_options so;
+    lo_solver_options_default(&so);
+    so.max_iter = 0;
+    so.guess_perturbation = amp;
+    so.guess_seed = 7;
+    snprintf(so.guess_perturbation_shape, sizeof so.guess_perturbation_shape, "%s", shape);
+    lo_ocp_guess g = {x0, u0, NULL, NULL, NULL};
+    lo_ocp_result r = {0};
+    if (!rc) rc = lo_ocp_solve(o, &so, &g, NULL, NULL, NULL, &r, NULL);
+    if (!rc)
+        for (int k = 0; k < 2 * n; k++)
+            x[k] = r.x[k] - (k % 2 ? 0.0 : t[k / 2]); /* the perturbation alone */
+    lo_ocp_result_cleanup(&r);
+    lo_ocp_destroy(o);
+    return rc ? -1 : 0;
+}
+
+/* largest |perturbation difference quotient| of theta over the n-node grid of [0, 1] */
+static double max_quotient(const double *dx, int n)
+{
+    double m = 0, h = 1.0 / (n - 1);
+    for (int k = 1; k < n; k++)
+        m = fmax(m, fabs(dx[2 * k] - dx[2 * (k - 1)]) / h);
+    return m;
+}
+
+static void test_perturbation_shapes(void)
+{
+    const char *shapes[] = {"modes", "nodes"};
+    for (int s = 0; s < 2; s++) {
+        double a[2 * N], b[2 * N], worst = 0, size = 0;
+        ASSERT_INT_EQ(perturbed_start(21, shapes[s], 0.1, a), 0);
+        ASSERT_INT_EQ(perturbed_start(41, shapes[s], 0.1, b), 0);
+        for (int k = 1; k < 21; k++) { /* node 0 is fixed */
+            worst = fmax(worst, fabs(a[2 * k] - b[4 * k]) + fabs(a[2 * k + 1] - b[4 * k + 1]));
+            size = fmax(size, fabs(a[2 * k]));
+        }
+        double q21 = max_quotient(a, 21), q41 = max_quotient(b, 41);
+        printf("   %s: largest perturbation %.4f rad, largest difference at shared times %.3g, "
+               "largest dtheta/h 21 nodes %.3f, 41 nodes %.3f rad/s\n",
+               shapes[s], size, worst, q21, q41);
+        EXPECT_TRUE(size > 0.01 && size <= 0.1); /* 0.1 of the 1 rad nominal at most */
+        if (s == 0) {
+            EXPECT_TRUE(worst < 1e-12);
+            EXPECT_TRUE(q41 < 1.2 * q21 && q41 > 0.8 * q21);
+        } else {
+            EXPECT_TRUE(worst > 1e-3);
+            EXPECT_TRUE(q41 > 1.4 * q21);
+        }
+    }
+}
+
 int main(void)
 {
     TEST_RUN(test_double_integrator_euler);
     TEST_RUN(test_double_integrator_midpoint);
     TEST_RUN(test_muscle_lift);
+    TEST_RUN(test_perturbation_shapes);
     return TEST_DONE();
 }
