@@ -6,7 +6,9 @@
  * backward Euler, a landing posture with the skis 1 mm in the snow, tracking + effort + J_acl
  * (declared on the knee rows as api/runner.c does) + du regularisation, random multipliers.
  *
- * Run: build/bench/bench_hessian [seconds per measurement, default 1]
+ * Run: build/bench/bench_hessian [seconds per measurement, default 1] [nodes, default 21]
+ * (more nodes on the same 0.1 s: the cost per interval should not change with the node count;
+ * issue 12's "time per iteration linear in N")
  */
 #include <math.h>
 #include <stdio.h>
@@ -18,7 +20,8 @@
 #include "model.h"
 #include "ocp.h"
 
-#define NN 21
+#define NN_MAX 481
+static int NN = 21; /* nodes (argv[2]) */
 
 static double cpu(void)
 {
@@ -31,6 +34,11 @@ int main(int argc, char **argv)
 {
     double secs = argc > 1 ? atof(argv[1]) : 1.0;
     if (!(secs > 0) || secs > 60) secs = 1.0;
+    if (argc > 2) NN = atoi(argv[2]);
+    if (NN < 3 || NN > NN_MAX) {
+        fprintf(stderr, "bench_hessian: nodes must be 3..%d, not %s\n", NN_MAX, argv[2]);
+        return 2;
+    }
     lo_model_params mp;
     lo_model_params_default(&mp);
     lo_model *m = NULL;
@@ -57,7 +65,7 @@ int main(int argc, char **argv)
     q[LO_Q_TRUNK_TY] += -0.001 - low;
     qd[LO_Q_TRUNK_TY] = -1.0;
 
-    double t[NN];
+    static double t[NN_MAX];
     lo_ocp_grid_uniform(0.0, 0.1, NN, t, NULL);
     lo_ocp *o = NULL;
     if (lo_ocp_create(&dae, NN, t, LO_SCHEME_BACKWARD_EULER, &o, &err)) {
@@ -65,7 +73,8 @@ int main(int argc, char **argv)
         return 1;
     }
     int tv[9] = {0, 1, 2, 3, 4, 5, 6, 7, 8}, av[LO_NMUS];
-    double data[9 * NN], sig[9];
+    static double data[9 * NN_MAX];
+    double sig[9];
     for (int s = 0; s < 9; s++) {
         sig[s] = 0.05;
         for (int k = 0; k < NN; k++)
