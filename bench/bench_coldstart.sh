@@ -10,7 +10,8 @@
 # grid, the default; nodes, independent noise per node, rounds 3-6) with guess_seed 1..K.
 #
 #   bench/bench_coldstart.sh [--build DIR] [--out DIR] [--nodes N] [--starts K] [--amp AMP]
-#                            [--shape modes|nodes] [--solver JSON] [--compare] [--report-only]
+#                            [--shape modes|nodes] [--solver JSON] [--compare] [--first S]
+#                            [--report-only]
 #
 # Prints per start: status, iterations, CPU seconds, objective, peak ACL force right / left
 # [BW]; then the spread (max - min) / mean of each in per cent, and the median and range of the
@@ -19,6 +20,7 @@
 # prints the two side by side with the ratios 2N / N of the median iterations and of the CPU
 # seconds per iteration (issue 12: iterations change by < 30 %, CPU per iteration linear in N,
 # i.e. a ratio of about 2); with --amp 0 it is one unperturbed start per grid.
+# --first S solves seeds S..K only and reports 1..K from the files in --out (more starts later).
 # Results land in --out (default /tmp/landopt-bench-coldstart).
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
@@ -31,6 +33,7 @@ shape=modes
 extra='{}'
 report_only=0
 compare=0
+first=1
 while [[ $# -gt 0 ]]; do
     case "$1" in
     --build) build="$2"; shift 2 ;;
@@ -41,8 +44,9 @@ while [[ $# -gt 0 ]]; do
     --shape) shape="$2"; shift 2 ;;
     --solver) extra="$2"; shift 2 ;;
     --compare) compare=1; shift ;;
+    --first) first="$2"; shift 2 ;;
     --report-only) report_only=1; shift ;;
-    -h | --help) sed -n '2,22p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
+    -h | --help) sed -n '2,24p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
     *) echo "bench_coldstart.sh: unknown option $1" >&2; exit 2 ;;
     esac
 done
@@ -57,7 +61,7 @@ run_grid() { # DIR NODES ("" = the job format's default grid): the starts, then 
     printf "%-8s %-14s %5s %8s %10s %7s %7s\n" seed status iter cpu_s objective acl_r acl_l | tee -a "$dir/bench.tsv"
     for seed in $(seq 1 "$k"); do
         name="seed$seed"
-        if [[ $report_only == 0 ]]; then
+        if [[ $report_only == 0 && $seed -ge $first ]]; then
             python3 - "$here" "$dir/$name.job.json" "$seed" "$amp" "$n" "$extra" "$shape" <<'PY'
 import json, sys
 here, path, seed, amp, nodes, extra, shape = sys.argv[1:8]

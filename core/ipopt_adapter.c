@@ -334,8 +334,9 @@ static void solve_heap(int during)
 static int set_options(IpoptProblem p, const lo_solver_options *o, int have_mult, int nodes)
 {
     int bad = 0;
-    /* the objective per node on the n_ref-node grid's scale (solver_options.c) */
-    if (o->objective_scaling_nodes >= 2)
+    /* the objective per node on the n_ref-node grid's scale (solver_options.c); not passed at
+     * N = n_ref, so that grid's solves are IPOPT's own */
+    if (o->objective_scaling_nodes >= 2 && o->objective_scaling_nodes != nodes)
         bad |= add_num(p, "obj_scaling_factor",
                        (double)(nodes - 1) / (double)(o->objective_scaling_nodes - 1));
     bad |= add_str(p, "sb", "yes"); /* no banner */

@@ -16,6 +16,10 @@
  *    must give the same perturbation at the shared node times (one function of time), so the
  *    largest difference quotient dx/h stays the same; "nodes" (independent noise per node)
  *    differs there and its difference quotients grow with the number of nodes.
+ * 4. objective_scaling_nodes: the double integrator with the objective scaled by (41 - 1) /
+ *    (2 - 1) = 40 inside IPOPT ends at the same discrete optimum, reported unscaled, by another
+ *    path (after two iterations the iterates differ: the factor reached IPOPT); the value 1 is
+ *    refused naming the field.
  */
 #include <math.h>
 #include <stdio.h>
@@ -275,11 +279,62 @@ static void test_perturbation_shapes(void)
     }
 }
 
+static void test_objective_scaling(void)
+{
+    lo_pendulum p;
+    lo_dae d;
+    double t[N];
+    double J[2], u5[2], first[2];
+    int its[2];
+    for (int s = 0; s < 4; s++) {
+        lo_ocp *o = double_integrator(&p, &d, LO_SCHEME_BACKWARD_EULER, t);
+        ASSERT_TRUE(o != NULL);
+        double x[N * 2] = {0}, u[N] = {0};
+        for (int k = 0; k < N; k++)
+            x[2 * k] = t[k];
+        lo_solver_options so;
+        lo_solver_options_default(&so);
+        so.acceptable_iter = 0;
+        so.tol = 1e-10;
+        so.constr_viol_tol = 1e-10;
+        so.objective_scaling_nodes = s % 2 ? 2 : 0;
+        if (s >= 2) so.max_iter = 2; /* the second iterate, at the barrier's mu_init 0.1: */
+        if (getenv("LO_TEST_PRINT")) so.print_level = atoi(getenv("LO_TEST_PRINT"));
+        snprintf(so.mu_strategy, sizeof so.mu_strategy, "monotone"); /* its weight shows */
+        lo_ocp_guess g = {x, u, NULL, NULL, NULL};
+        lo_ocp_result r = {0};
+        ASSERT_INT_EQ(lo_ocp_solve(o, &so, &g, NULL, NULL, NULL, &r, NULL), 0);
+        if (s < 2) {
+            EXPECT_INT_EQ(r.status, LO_OCP_OPTIMAL);
+            J[s] = r.objective, u5[s] = r.u[5], its[s] = r.iterations;
+        } else {
+            first[s - 2] = r.u[5];
+        }
+        lo_ocp_result_cleanup(&r);
+        lo_ocp_destroy(o);
+    }
+    printf("   objective unscaled %.12f, scaled x40 inside IPOPT %.12f; u_5 %.9f / %.9f; "
+           "iterations %d / %d\n",
+           J[0], J[1], u5[0], u5[1], its[0], its[1]);
+    printf("   after two iterations: u_5 %.9f unscaled, %.9f scaled\n", first[0], first[1]);
+    EXPECT_TRUE(fabs(first[1] - first[0]) > 1e-6);
+    EXPECT_NEAR(J[1], J[0], 1e-9 * J[0]);
+    EXPECT_NEAR(u5[1], u5[0], 1e-6);
+    lo_solver_options so;
+    lo_solver_options_default(&so);
+    so.objective_scaling_nodes = 1;
+    lo_error err;
+    EXPECT_INT_EQ(lo_solver_options_validate(&so, &err), LO_EINVAL);
+    printf("   objective_scaling_nodes 1: %s: %s\n", err.pointer, err.text);
+    EXPECT_STR_EQ(err.pointer, "/objective_scaling_nodes");
+}
+
 int main(void)
 {
     TEST_RUN(test_double_integrator_euler);
     TEST_RUN(test_double_integrator_midpoint);
     TEST_RUN(test_muscle_lift);
     TEST_RUN(test_perturbation_shapes);
+    TEST_RUN(test_objective_scaling);
     return TEST_DONE();
 }
