@@ -2,7 +2,8 @@
  * test_coldstart_spread.c: cold starts of the baseline (process track, the bundled reference
  * landing) on a small grid (12 nodes over the default [-0.1, 0.27] s, touchdown-refined) from
  * five seeded perturbations of the data guess (solver guess_perturbation 0.02 of
- * each variable's nominal size, guess_seed 1..5; api/FORMATS.md) at the job-default tolerances.
+ * each variable's nominal size, guess_seed 1..5, in the default shape `modes` since round 7;
+ * api/FORMATS.md) at the job-default tolerances.
  *
  * Checks (issue 12): every start converges; the objective and the peak ACL force (the larger of
  * the two knees' peaks, the landing's headline figure) spread by less than 2 % ((max - min) /
