@@ -69,15 +69,15 @@ static const lo_option option_table[] = {
           "e.g. 1e-4, for warm starts)"),
     OPT_D(nlp_scaling_max_gradient, 100, 1e-6, 1e10, "",
           "IPOPT nlp_scaling_max_gradient: gradient-based scaling target"),
-    OPT_I(objective_scaling_nodes, 60, 0, 1000000, "",
+    OPT_I(objective_scaling_nodes, 0, 0, 1000000, "",
           "n_ref: IPOPT's objective is multiplied by (N - 1) / (n_ref - 1) on an N-node grid "
           "(obj_scaling_factor, on top of nlp_scaling_method), so that the objective, a mean "
           "over time whose gradient and Hessian per node shrink with the step h, weighs the "
           "same per node against IPOPT's barrier, its Hessian regularisation and its tolerances "
-          "on every grid; not applied at N = n_ref (60, the default grid's nodes); 0: off. "
-          "The track job on 120 nodes from five perturbed starts: median 278 iterations "
-          "against 574 off (60 nodes: 236), unperturbed 216 against 246 (bench/README.md, "
-          "round 7)"),
+          "on every grid; not applied at N = n_ref; 0: off (the default: on smaller test "
+          "grids it changes the paths). With 60 the track job on 120 nodes from five perturbed "
+          "starts took a median of 278 iterations against 574 off (60 nodes: 236), unperturbed "
+          "216 against 246 (bench/README.md, round 7)"),
     OPT_D(guess_perturbation, 0, 0, 1, "",
           "seeded perturbation of the initial guess: every free variable moves by up to this "
           "fraction of its nominal size (1 m, 1 rad, 10 rad/s, 1 for activations and "
