@@ -574,7 +574,8 @@ int lo_ocp_solve(lo_ocp *ocp, const lo_solver_options *o, const lo_ocp_guess *gu
         }
     }
     lo_ocp_set_row_scaling(ocp, strcmp(o->constraint_scaling, "physical") == 0);
-    if (o->guess_perturbation > 0) perturb_guess(ocp, z, o->guess_perturbation, o->guess_seed,
+    if (o->guess_perturbation > 0)
+        perturb_guess(ocp, z, o->guess_perturbation, o->guess_seed,
                       strcmp(o->guess_perturbation_shape, "modes") == 0);
     if (have_mult) {
         memcpy(res->lambda, guess->lambda, (size_t)m * sizeof(double));
