@@ -505,6 +505,21 @@ static void read_multipliers(const json_t *res, lo_result_traj *out)
     }
     out->ncon = (int)ncon;
     out->nvar = (int)nvar;
+    /* "initial_rows" (node 0's rows) since round 7; absent: an older layout, -1 */
+    const json_t *ir = json_object_get(m, "initial_rows");
+    out->n_initial_rows = -1;
+    if (json_is_array(ir) && json_array_size(ir) <= LO_RESULT_MAX_INITIAL_ROWS &&
+        json_array_size(ir) <= (size_t)ncon) {
+        out->n_initial_rows = (int)json_array_size(ir);
+        for (size_t k = 0; k < json_array_size(ir); k++) {
+            const json_t *v = json_array_get(ir, k);
+            if (!json_is_integer(v)) {
+                out->n_initial_rows = -1;
+                break;
+            }
+            out->initial_rows[k] = (int)json_integer_value(v);
+        }
+    }
     snprintf(out->rows, sizeof out->rows, "%s", rows);
     snprintf(out->scheme, sizeof out->scheme, "%s", scheme);
 }

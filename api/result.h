@@ -86,6 +86,7 @@ double lo_result_rmsd_over_time(const json_t *time, const json_t *a, const json_
 /* A trajectory read back from a result document, for warm starts and initial postures: n node
  * times and, per node, nx states (names lo_state_name: "q/<coord>", ...) and nu controls
  * ("u/<muscle>"), row-major. A multi-solve result gives its last stage. */
+#define LO_RESULT_MAX_INITIAL_ROWS 128
 typedef struct lo_result_traj {
     int n, nx, nu;
     double *t; /* [n] [s] */
@@ -98,6 +99,11 @@ typedef struct lo_result_traj {
     int ncon, nvar;
     char rows[16], scheme[24];
     double *lambda, *zl, *zu;
+    /* the DAE rows imposed at node 0 too (core/ocp.h, "Node 0"), whose multipliers are the last
+     * n_initial_rows of lambda; -1 when the result does not say (written before that layout:
+     * its lambda has no node-0 rows and must not be handed to a problem that has them) */
+    int n_initial_rows;
+    int initial_rows[LO_RESULT_MAX_INITIAL_ROWS];
 } lo_result_traj;
 
 /* Reads the skier's 82 states and 16 controls from result (borrowed), and its multipliers when

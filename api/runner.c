@@ -299,22 +299,6 @@ static const char *scheme_name(const lo_job *job)
     return job->s.scheme ? "midpoint" : "backward_euler";
 }
 
-/* Takes the warm start's multipliers when the start is a solution of this job's problem: the
- * same node times and scheme, the same NLP sizes and the same constraint-row units. */
-static void take_multipliers(skier_run *s, lo_result_traj *w)
-{
-    if (!w->lambda || w->n != s->n || w->nvar != lo_ocp_nvar(s->ocp) ||
-        w->ncon != lo_ocp_ncon(s->ocp) || strcmp(w->rows, s->job->solver.constraint_scaling) ||
-        strcmp(w->scheme, scheme_name(s->job)))
-        return;
-    for (int k = 0; k < s->n; k++)
-        if (fabs(w->t[k] - s->t[k]) > 1e-9 * (1.0 + fabs(s->t[k]))) return;
-    s->wlambda = w->lambda;
-    s->wzl = w->zl;
-    s->wzu = w->zu;
-    w->lambda = w->zl = w->zu = NULL; /* s owns them now */
-}
-
 /* Guess from the data: q spline, qdot its derivative, a = 0.05, lce of equilibrium. */
 static int guess_from_data(skier_run *s, lo_error *err)
 {
@@ -362,6 +346,47 @@ warn_start(json_t *warnings, const char *pointer, const char *field, const char 
     va_end(ap);
     json_array_append_new(
         warnings, json_pack("{s:s,s:s,s:s}", "pointer", pointer, "field", field, "message", msg));
+}
+
+/* Whether the stored multipliers have this problem's constraint layout: the same node-0 rows
+ * (core/ocp.h, "Node 0") in the same order after the intervals' rows. */
+static int same_initial_rows(const skier_run *s, const lo_result_traj *w)
+{
+    const int *rows = NULL;
+    int n0 = lo_ocp_initial_rows(s->ocp, &rows);
+    if (w->n_initial_rows != n0) return 0;
+    for (int k = 0; k < n0; k++)
+        if (w->initial_rows[k] != rows[k]) return 0;
+    return 1;
+}
+
+/* Takes the warm start's multipliers when the start is a solution of this job's problem: the
+ * same node times and scheme, the same NLP sizes and the same constraint-row units and layout.
+ * A start stored before node 0's rows existed has other rows: its multipliers are not used
+ * (the stage starts its duals cold from the start's primal solution) and a warning says so. */
+static void take_multipliers(skier_run *s, lo_result_traj *w, const char *pointer,
+                             json_t *warnings)
+{
+    if (!w->lambda || w->n != s->n || w->nvar != lo_ocp_nvar(s->ocp) ||
+        strcmp(w->rows, s->job->solver.constraint_scaling) ||
+        strcmp(w->scheme, scheme_name(s->job)))
+        return;
+    if (w->ncon != lo_ocp_ncon(s->ocp) || !same_initial_rows(s, w)) {
+        warn_start(warnings, pointer, "multipliers.initial_rows",
+                   "the start's multipliers are for %d constraint rows with %s node-0 rows, this "
+                   "problem has %d with %d (the muscles' rows at node 0, core/ocp.h): they are "
+                   "not used, the first stage starts from the start's states and controls with "
+                   "cold multipliers; solve the start again to continue it exactly",
+                   w->ncon, w->n_initial_rows < 0 ? "no" : "other", lo_ocp_ncon(s->ocp),
+                   lo_ocp_initial_rows(s->ocp, NULL));
+        return;
+    }
+    for (int k = 0; k < s->n; k++)
+        if (fabs(w->t[k] - s->t[k]) > 1e-9 * (1.0 + fabs(s->t[k]))) return;
+    s->wlambda = w->lambda;
+    s->wzl = w->zl;
+    s->wzu = w->zu;
+    w->lambda = w->zl = w->zu = NULL; /* s owns them now */
 }
 
 static void check_start(const skier_run *s, const json_t *doc, const char *pointer,
@@ -498,6 +523,11 @@ static int setup_skier(skier_run *s, const lo_job *job, lo_error *err)
         lo_error_map_pointer(err, grid_pointers);
         return rc;
     }
+    /* the muscles' rows at node 0 too (core/ocp.h, "Node 0"): without them node 0's fibre
+     * lengths and activations are free, and so node 0's (and through lcedot node 1's) muscle
+     * forces */
+    int rows0[LO_NX], n0 = lo_ocp_model_initial_rows(rows0, LO_NX);
+    if ((rc = lo_ocp_set_initial_rows(s->ocp, n0, rows0, err))) return rc;
     /* bounds */
     for (int j = 0; j < LO_NU && !rc; j++)
         rc = lo_ocp_set_bounds(s->ocp, -1, LO_NX + j, 0, 1, err);
@@ -845,12 +875,18 @@ static json_t *stage_document(skier_run *s, const lo_ocp_result *r, const char *
      * continues the converged solution instead of re-converging (issue 12) */
     if (r->lambda && r->zl && r->zu) {
         int nvar = lo_ocp_nvar(s->ocp), ncon = lo_ocp_ncon(s->ocp);
+        const int *rows0 = NULL;
+        int n0 = lo_ocp_initial_rows(s->ocp, &rows0);
+        json_t *ir = json_array();
+        for (int k = 0; k < n0; k++)
+            json_array_append_new(ir, json_integer(rows0[k]));
         json_object_set_new(d, "multipliers",
-                            json_pack("{s:s,s:s,s:i,s:i,s:o,s:o,s:o}", "rows",
+                            json_pack("{s:s,s:s,s:i,s:i,s:o,s:o,s:o,s:o}", "rows",
                                       job->solver.constraint_scaling, "scheme",
-                                      scheme_name(job), "nvar", nvar, "ncon", ncon, "lambda",
-                                      jarray(r->lambda, ncon, 1), "z_L", jarray(r->zl, nvar, 1),
-                                      "z_U", jarray(r->zu, nvar, 1)));
+                                      scheme_name(job), "nvar", nvar, "ncon", ncon,
+                                      "initial_rows", ir, "lambda", jarray(r->lambda, ncon, 1),
+                                      "z_L", jarray(r->zl, nvar, 1), "z_U",
+                                      jarray(r->zu, nvar, 1)));
     }
     json_object_set_new(d, "diagnosis", diagnosis_json(r));
     json_object_set_new(d, "verification", ver);
@@ -936,7 +972,10 @@ int lo_job_run(const lo_job *job, const lo_run_hooks *hooks, json_t **result, lo
     if (!rc) {
         if (warm.n) {
             guess_from_traj(&s, &warm);
-            take_multipliers(&s, &warm);
+            take_multipliers(&s, &warm,
+                             job->warm_kind == LO_SRC_RESULT ? "/inputs/warm_start/result"
+                                                             : "/inputs/warm_start/job",
+                             warnings);
         } else {
             rc = guess_from_data(&s, err);
         }

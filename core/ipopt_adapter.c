@@ -389,9 +389,11 @@ static int set_options(IpoptProblem p, const lo_solver_options *o, int have_mult
 static void lambda_rows(const lo_ocp *ocp, double *lambda, int to_residual)
 {
     const double *inv = lo_ocp_row_inv_nominal(ocp);
-    int nf = lo_ocp_dae(ocp)->nf, m = lo_ocp_ncon(ocp);
-    for (int k = 0; k < m; k++)
-        lambda[k] = to_residual ? lambda[k] * inv[k % nf] : lambda[k] / inv[k % nf];
+    int m = lo_ocp_ncon(ocp);
+    for (int k = 0; k < m; k++) {
+        double f = inv[lo_ocp_row_dae(ocp, k)];
+        lambda[k] = to_residual ? lambda[k] * f : lambda[k] / f;
+    }
 }
 
 /* a 64-bit LCG step: the next uniform number in [-1, 1) */

@@ -125,3 +125,25 @@ int lo_model_paper_moment_sign(int i)
         return 0;
     }
 }
+
+int lo_row_kind(int r)
+{
+    if (r < LO_F_KIN || r >= LO_NX) return -1;
+    return r < LO_F_MB ? LO_ROW_KINEMATICS
+           : r < LO_F_ACT ? LO_ROW_MULTIBODY
+           : r < LO_F_CON ? LO_ROW_ACTIVATION
+                          : LO_ROW_CONTRACTION;
+}
+
+const char *lo_row_kind_name(int kind)
+{
+    static const char *const names[] = {"kinematics", "multibody", "activation", "contraction"};
+    return kind >= 0 && kind < 4 ? names[kind] : NULL;
+}
+
+int lo_row_item(int r)
+{
+    static const int first[] = {LO_F_KIN, LO_F_MB, LO_F_ACT, LO_F_CON};
+    int k = lo_row_kind(r);
+    return k < 0 ? -1 : r - first[k];
+}

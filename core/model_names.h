@@ -65,6 +65,23 @@ enum lo_muscle {
 
 enum lo_side { LO_RIGHT = 0, LO_LEFT = 1 };
 
+/* The kind of equation a residual row is (model.h's row order): kinematics qdot - dq/dt,
+ * multibody equations of motion, activation dynamics, contraction dynamics. The last two are
+ * first order in the muscle's own states (a, lce): the rows the collocation also imposes at
+ * node 0 (ocp.h, "Node 0"; lo_ocp_model_initial_rows). */
+enum lo_row_kind {
+    LO_ROW_KINEMATICS = 0,
+    LO_ROW_MULTIBODY = 1,
+    LO_ROW_ACTIVATION = 2,
+    LO_ROW_CONTRACTION = 3
+};
+/* The kind of row r (0..LO_NX-1), or -1 out of range. */
+int lo_row_kind(int r);
+/* "kinematics", "multibody", "activation", "contraction"; NULL for another value. */
+const char *lo_row_kind_name(int kind);
+/* The coordinate (kinematics, multibody) or muscle (activation, contraction) of row r. */
+int lo_row_item(int r);
+
 /* Names: "trunk_tx", "hip_flexion_r", "knee_angle_r", "ski_r_joint3", "vasti_r", ...; state names
  * "q/<coord>", "qdot/<coord>", "a/<muscle>", "lce/<muscle>". Static strings; NULL out of range. */
 const char *lo_coord_name(int i);

@@ -58,13 +58,13 @@ static int pair_cmp(const void *a, const void *b)
     return 0;
 }
 
-static int blk_find(const lo_ocp *o, int row, int col)
+static int blk_find(const ocp_jblock *b, int row, int col)
 {
-    int lo = 0, hi = o->blk_nnz - 1;
+    int lo = 0, hi = b->nnz - 1;
     while (lo <= hi) {
         int mid = (lo + hi) / 2;
-        int c = o->blk_col[mid] != col ? (o->blk_col[mid] < col ? -1 : 1)
-                                       : (o->blk_row[mid] < row ? -1 : o->blk_row[mid] > row);
+        int c = b->col[mid] != col ? (b->col[mid] < col ? -1 : 1)
+                                   : (b->row[mid] < row ? -1 : b->row[mid] > row);
         if (c == 0) return mid;
         if (c < 0)
             lo = mid + 1;
@@ -74,60 +74,83 @@ static int blk_find(const lo_ocp *o, int row, int col)
     return -1;
 }
 
-static int build_jacobian_map(lo_ocp *o)
+static void jblock_free(ocp_jblock *b)
+{
+    free(b->row), free(b->col), free(b->drow);
+    free(b->mx_cur), free(b->mx_prev), free(b->mxd_cur), free(b->mxd_prev);
+    free(b->mu_cur), free(b->mu_prev);
+    memset(b, 0, sizeof *b);
+}
+
+/* The block of the DAE rows r with sel[r] >= 0 (local row sel[r]; sel NULL: every row, local
+ * row r) at a point with weight cx on the right node: x_c = cx x_i + (1 - cx) x_{i-1}, u_c the
+ * same, xdot_c = (x_i - x_{i-1})/h_i. A weight of 0 or 1 puts x and u on one node only. */
+static int build_block(lo_ocp *o, double cx, const int *sel, ocp_jblock *b)
 {
     const lo_sparse_pattern *jx = o->dae.jx, *jxd = o->dae.jxdot, *ju = o->dae.ju;
-    int mid = o->scheme == LO_SCHEME_MIDPOINT;
+    int cur = cx > 0, prev = cx < 1;
     int cap = 2 * (jx->nnz + jxd->nnz + ju->nnz) + 1, np = 0;
+    jblock_free(b);
     pair *p = malloc((size_t)cap * sizeof *p);
     if (!p) return LO_ENOMEM;
+#define LROW(r) (sel ? sel[r] : (r))
     for (int k = 0; k < jx->nnz; k++) {
-        p[np++] = (pair){jx->row[k], o->nv + jx->col[k]};
-        if (mid) p[np++] = (pair){jx->row[k], jx->col[k]};
+        if (LROW(jx->row[k]) < 0) continue;
+        if (cur) p[np++] = (pair){LROW(jx->row[k]), o->nv + jx->col[k]};
+        if (prev) p[np++] = (pair){LROW(jx->row[k]), jx->col[k]};
     }
     for (int k = 0; k < jxd->nnz; k++) {
-        p[np++] = (pair){jxd->row[k], o->nv + jxd->col[k]};
-        p[np++] = (pair){jxd->row[k], jxd->col[k]};
+        if (LROW(jxd->row[k]) < 0) continue;
+        p[np++] = (pair){LROW(jxd->row[k]), o->nv + jxd->col[k]};
+        p[np++] = (pair){LROW(jxd->row[k]), jxd->col[k]};
     }
     for (int k = 0; k < ju->nnz; k++) {
-        p[np++] = (pair){ju->row[k], o->nv + o->nx + ju->col[k]};
-        if (mid) p[np++] = (pair){ju->row[k], o->nx + ju->col[k]};
+        if (LROW(ju->row[k]) < 0) continue;
+        if (cur) p[np++] = (pair){LROW(ju->row[k]), o->nv + o->nx + ju->col[k]};
+        if (prev) p[np++] = (pair){LROW(ju->row[k]), o->nx + ju->col[k]};
     }
     qsort(p, (size_t)np, sizeof *p, pair_cmp);
     int nu = 0;
     for (int k = 0; k < np; k++)
         if (nu == 0 || pair_cmp(&p[k], &p[nu - 1]) != 0) p[nu++] = p[k];
-    o->blk_nnz = nu;
-    o->blk_row = malloc((size_t)(nu + 1) * sizeof(int));
-    o->blk_col = malloc((size_t)(nu + 1) * sizeof(int));
-    o->mx_cur = malloc((size_t)(jx->nnz + 1) * sizeof(int));
-    o->mx_prev = malloc((size_t)(jx->nnz + 1) * sizeof(int));
-    o->mxd_cur = malloc((size_t)(jxd->nnz + 1) * sizeof(int));
-    o->mxd_prev = malloc((size_t)(jxd->nnz + 1) * sizeof(int));
-    o->mu_cur = malloc((size_t)(ju->nnz + 1) * sizeof(int));
-    o->mu_prev = malloc((size_t)(ju->nnz + 1) * sizeof(int));
-    if (!o->blk_row || !o->blk_col || !o->mx_cur || !o->mx_prev || !o->mxd_cur || !o->mxd_prev ||
-        !o->mu_cur || !o->mu_prev) {
+    b->nnz = nu;
+    b->row = malloc((size_t)(nu + 1) * sizeof(int));
+    b->col = malloc((size_t)(nu + 1) * sizeof(int));
+    b->drow = malloc((size_t)(nu + 1) * sizeof(int));
+    b->mx_cur = malloc((size_t)(jx->nnz + 1) * sizeof(int));
+    b->mx_prev = malloc((size_t)(jx->nnz + 1) * sizeof(int));
+    b->mxd_cur = malloc((size_t)(jxd->nnz + 1) * sizeof(int));
+    b->mxd_prev = malloc((size_t)(jxd->nnz + 1) * sizeof(int));
+    b->mu_cur = malloc((size_t)(ju->nnz + 1) * sizeof(int));
+    b->mu_prev = malloc((size_t)(ju->nnz + 1) * sizeof(int));
+    if (!b->row || !b->col || !b->drow || !b->mx_cur || !b->mx_prev || !b->mxd_cur ||
+        !b->mxd_prev || !b->mu_cur || !b->mu_prev) {
         free(p);
+        jblock_free(b);
         return LO_ENOMEM;
     }
     for (int k = 0; k < nu; k++) {
-        o->blk_row[k] = p[k].row;
-        o->blk_col[k] = p[k].col;
+        b->row[k] = p[k].row;
+        b->col[k] = p[k].col;
+        b->drow[k] = sel ? o->rows0[p[k].row] : p[k].row;
     }
     free(p);
     for (int k = 0; k < jx->nnz; k++) {
-        o->mx_cur[k] = blk_find(o, jx->row[k], o->nv + jx->col[k]);
-        o->mx_prev[k] = mid ? blk_find(o, jx->row[k], jx->col[k]) : -1;
+        int r = LROW(jx->row[k]);
+        b->mx_cur[k] = r >= 0 && cur ? blk_find(b, r, o->nv + jx->col[k]) : -1;
+        b->mx_prev[k] = r >= 0 && prev ? blk_find(b, r, jx->col[k]) : -1;
     }
     for (int k = 0; k < jxd->nnz; k++) {
-        o->mxd_cur[k] = blk_find(o, jxd->row[k], o->nv + jxd->col[k]);
-        o->mxd_prev[k] = blk_find(o, jxd->row[k], jxd->col[k]);
+        int r = LROW(jxd->row[k]);
+        b->mxd_cur[k] = r >= 0 ? blk_find(b, r, o->nv + jxd->col[k]) : -1;
+        b->mxd_prev[k] = r >= 0 ? blk_find(b, r, jxd->col[k]) : -1;
     }
     for (int k = 0; k < ju->nnz; k++) {
-        o->mu_cur[k] = blk_find(o, ju->row[k], o->nv + o->nx + ju->col[k]);
-        o->mu_prev[k] = mid ? blk_find(o, ju->row[k], o->nx + ju->col[k]) : -1;
+        int r = LROW(ju->row[k]);
+        b->mu_cur[k] = r >= 0 && cur ? blk_find(b, r, o->nv + o->nx + ju->col[k]) : -1;
+        b->mu_prev[k] = r >= 0 && prev ? blk_find(b, r, o->nx + ju->col[k]) : -1;
     }
+#undef LROW
     return 0;
 }
 
@@ -212,7 +235,7 @@ int lo_ocp_create(const lo_dae *dae, int n, const double *t, enum lo_ocp_scheme 
         }
     if (!o->t || !o->h || !o->lo || !o->hi || !o->pc || !o->gpc || !o->xdc || !o->gxdc || !o->cgx ||
         !o->cgxd || !o->cgu || !o->fbuf || !o->jxv || !o->jxdv || !o->juv ||
-        build_jacobian_map(o)) {
+        build_block(o, o->cx, NULL, &o->blk)) {
         lo_ocp_destroy(o);
         return lo_error_set(err, LO_ENOMEM, "", "out of memory for the collocation problem");
     }
@@ -243,14 +266,9 @@ void lo_ocp_destroy(lo_ocp *o)
     free(o->h);
     free(o->lo);
     free(o->hi);
-    free(o->blk_row);
-    free(o->blk_col);
-    free(o->mx_cur);
-    free(o->mx_prev);
-    free(o->mxd_cur);
-    free(o->mxd_prev);
-    free(o->mu_cur);
-    free(o->mu_prev);
+    jblock_free(&o->blk);
+    jblock_free(&o->blk0);
+    free(o->rows0);
     free(o->pc);
     free(o->gpc);
     free(o->xdc);
@@ -291,7 +309,74 @@ int lo_ocp_nvar(const lo_ocp *o)
 }
 int lo_ocp_ncon(const lo_ocp *o)
 {
-    return (o->n - 1) * o->nf;
+    return (o->n - 1) * o->nf + o->n0;
+}
+
+int lo_ocp_set_initial_rows(lo_ocp *o, int nrows, const int *rows, lo_error *err)
+{
+    if (nrows < 0 || nrows > o->nf || (nrows > 0 && !rows))
+        return lo_error_set(err, LO_EINVAL, "", "node 0 takes 0..%d DAE rows, not %d", o->nf,
+                            nrows);
+    int *sel = malloc(((size_t)o->nf + 1) * sizeof(int));
+    int *copy = malloc(((size_t)nrows + 1) * sizeof(int));
+    if (!sel || !copy) {
+        free(sel), free(copy);
+        return lo_error_set(err, LO_ENOMEM, "", "out of memory");
+    }
+    for (int r = 0; r < o->nf; r++)
+        sel[r] = -1;
+    for (int k = 0; k < nrows; k++) {
+        int r = rows[k];
+        if (r < 0 || r >= o->nf || sel[r] >= 0) {
+            char name[LO_OCP_NAME_MAX] = "";
+            if (r >= 0 && r < o->nf) lo_ocp_row_name(o, r, name, sizeof name);
+            free(sel), free(copy);
+            return r < 0 || r >= o->nf
+                       ? lo_error_set(err, LO_EINVAL, "", "initial row %d is not a DAE row (0..%d)",
+                                      r, o->nf - 1)
+                       : lo_error_set(err, LO_EINVAL, "", "initial row %d (%s) is listed twice",
+                                      r, name);
+        }
+        sel[r] = k;
+        copy[k] = r;
+    }
+    free(o->rows0);
+    o->rows0 = copy;
+    o->n0 = nrows;
+    /* node 0's point is interval 1's map with weight 0 on node 1 */
+    int rc = nrows ? build_block(o, 0.0, sel, &o->blk0) : 0;
+    if (!nrows) jblock_free(&o->blk0);
+    free(sel);
+    if (rc) {
+        free(o->rows0);
+        o->rows0 = NULL;
+        o->n0 = 0;
+        return lo_error_set(err, rc, "", "out of memory");
+    }
+    lo_ocp_hess_free(o->hess); /* the Hessian gets node 0's block */
+    o->hess = NULL;
+    return 0;
+}
+
+int lo_ocp_initial_rows(const lo_ocp *o, const int **rows)
+{
+    if (rows) *rows = o->rows0;
+    return o->n0;
+}
+
+int lo_ocp_row_dae(const lo_ocp *o, int row)
+{
+    int ni = (o->n - 1) * o->nf;
+    if (row < 0 || row >= ni + o->n0) return -1;
+    return row < ni ? row % o->nf : o->rows0[row - ni];
+}
+
+int lo_ocp_controls_at_node0(const lo_ocp *o)
+{
+    if (o->scheme != LO_SCHEME_BACKWARD_EULER) return 1;
+    for (int k = 0; k < o->dae.ju->nnz; k++)
+        if (o->blk0.nnz && o->blk0.mu_prev[k] >= 0) return 1;
+    return 0;
 }
 const double *lo_ocp_lower(const lo_ocp *o)
 {
@@ -540,6 +625,16 @@ double lo_ocp_colloc_point(lo_ocp *o, const double *z, int i)
     return o->scheme == LO_SCHEME_MIDPOINT ? 0.5 * (o->t[i - 1] + o->t[i]) : o->t[i];
 }
 
+double lo_ocp_initial_point(lo_ocp *o, const double *z)
+{
+    const double *z0 = z, *z1 = z + o->nv;
+    double ih = 1.0 / o->h[1];
+    memcpy(o->pc, z0, (size_t)o->nv * sizeof(double));
+    for (int k = 0; k < o->nx; k++)
+        o->xdc[k] = (z1[k] - z0[k]) * ih;
+    return o->t[0];
+}
+
 static int note_rc(lo_ocp *o, int rc)
 {
     if (rc == LO_EDOMAIN) o->stats.n_domain_errors++;
@@ -700,6 +795,15 @@ int lo_ocp_eval_constraints(lo_ocp *o, const double *z, double *g)
         for (int r = 0; r < o->nf && !rc; r++)
             gi[r] *= o->row_inv[r];
     }
+    if (!rc && o->n0) {
+        /* node 0's rows, after the intervals' */
+        lo_ocp_initial_point(o, z);
+        double *g0 = g + (size_t)(o->n - 1) * o->nf;
+        rc = o->dae.eval(o->dae.ctx, o->pc, o->xdc, o->pc + o->nx, o->fbuf, NULL, NULL, NULL);
+        if (!rc && !all_finite(o->fbuf, o->nf)) rc = LO_EDOMAIN;
+        for (int k = 0; k < o->n0 && !rc; k++)
+            g0[k] = o->fbuf[o->rows0[k]] * o->row_inv[o->rows0[k]];
+    }
     o->stats.n_con++;
     o->stats.seconds += lo_mono() - t0;
     return note_rc(o, rc);
@@ -707,52 +811,75 @@ int lo_ocp_eval_constraints(lo_ocp *o, const double *z, double *g)
 
 int lo_ocp_jac_nnz(const lo_ocp *o)
 {
-    return (o->n - 1) * o->blk_nnz;
+    return (o->n - 1) * o->blk.nnz + o->blk0.nnz;
 }
 
 void lo_ocp_jac_structure(const lo_ocp *o, int *rows, int *cols)
 {
     for (int i = 1; i < o->n; i++) {
-        int off = (i - 1) * o->blk_nnz, r0 = (i - 1) * o->nf, c0 = (i - 1) * o->nv;
-        for (int k = 0; k < o->blk_nnz; k++) {
-            rows[off + k] = r0 + o->blk_row[k];
-            cols[off + k] = c0 + o->blk_col[k];
+        int off = (i - 1) * o->blk.nnz, r0 = (i - 1) * o->nf, c0 = (i - 1) * o->nv;
+        for (int k = 0; k < o->blk.nnz; k++) {
+            rows[off + k] = r0 + o->blk.row[k];
+            cols[off + k] = c0 + o->blk.col[k];
         }
     }
+    /* node 0's rows over nodes 0 and 1 */
+    int off = (o->n - 1) * o->blk.nnz, r0 = (o->n - 1) * o->nf;
+    for (int k = 0; k < o->blk0.nnz; k++) {
+        rows[off + k] = r0 + o->blk0.row[k];
+        cols[off + k] = o->blk0.col[k];
+    }
+}
+
+/* The values of block b (its pattern's order) from the DAE Jacobians in o->jxv, o->jxdv,
+ * o->juv at a point with weight cx on the right node, 1/h = ih; row-scaled. */
+static void block_values(const lo_ocp *o, const ocp_jblock *b, double cx, double ih, double *vb)
+{
+    const lo_sparse_pattern *jx = o->dae.jx, *jxd = o->dae.jxdot, *ju = o->dae.ju;
+    double cp = 1.0 - cx;
+    memset(vb, 0, (size_t)b->nnz * sizeof(double));
+    for (int k = 0; k < jx->nnz; k++) {
+        if (b->mx_cur[k] >= 0) vb[b->mx_cur[k]] += cx * o->jxv[k];
+        if (b->mx_prev[k] >= 0) vb[b->mx_prev[k]] += cp * o->jxv[k];
+    }
+    for (int k = 0; k < jxd->nnz; k++) {
+        if (b->mxd_cur[k] >= 0) vb[b->mxd_cur[k]] += ih * o->jxdv[k];
+        if (b->mxd_prev[k] >= 0) vb[b->mxd_prev[k]] -= ih * o->jxdv[k];
+    }
+    for (int k = 0; k < ju->nnz; k++) {
+        if (b->mu_cur[k] >= 0) vb[b->mu_cur[k]] += cx * o->juv[k];
+        if (b->mu_prev[k] >= 0) vb[b->mu_prev[k]] += cp * o->juv[k];
+    }
+    for (int k = 0; k < b->nnz; k++)
+        vb[k] *= o->row_inv[b->drow[k]];
+}
+
+/* The DAE and its Jacobians at o->pc, o->xdc into o->fbuf, o->jxv, o->jxdv, o->juv. */
+static int dae_jacobians(lo_ocp *o)
+{
+    int rc =
+        o->dae.eval(o->dae.ctx, o->pc, o->xdc, o->pc + o->nx, o->fbuf, o->jxv, o->jxdv, o->juv);
+    if (rc) return rc;
+    if (!all_finite(o->jxv, o->dae.jx->nnz) || !all_finite(o->jxdv, o->dae.jxdot->nnz) ||
+        !all_finite(o->juv, o->dae.ju->nnz))
+        return LO_EDOMAIN;
+    return 0;
 }
 
 int lo_ocp_eval_jacobian(lo_ocp *o, const double *z, double *values)
 {
     double t0 = lo_mono();
-    const lo_sparse_pattern *jx = o->dae.jx, *jxd = o->dae.jxdot, *ju = o->dae.ju;
-    double cx = o->cx, cp = 1.0 - o->cx;
     int rc = 0;
     for (int i = 1; i < o->n && !rc; i++) {
         lo_ocp_colloc_point(o, z, i);
-        rc =
-            o->dae.eval(o->dae.ctx, o->pc, o->xdc, o->pc + o->nx, o->fbuf, o->jxv, o->jxdv, o->juv);
-        if (rc) break;
-        if (!all_finite(o->jxv, jx->nnz) || !all_finite(o->jxdv, jxd->nnz) ||
-            !all_finite(o->juv, ju->nnz)) {
-            rc = LO_EDOMAIN;
-            break;
-        }
-        double *vb = values + (size_t)(i - 1) * o->blk_nnz, ih = 1.0 / o->h[i];
-        memset(vb, 0, (size_t)o->blk_nnz * sizeof(double));
-        for (int k = 0; k < jx->nnz; k++) {
-            vb[o->mx_cur[k]] += cx * o->jxv[k];
-            if (o->mx_prev[k] >= 0) vb[o->mx_prev[k]] += cp * o->jxv[k];
-        }
-        for (int k = 0; k < jxd->nnz; k++) {
-            vb[o->mxd_cur[k]] += ih * o->jxdv[k];
-            vb[o->mxd_prev[k]] -= ih * o->jxdv[k];
-        }
-        for (int k = 0; k < ju->nnz; k++) {
-            vb[o->mu_cur[k]] += cx * o->juv[k];
-            if (o->mu_prev[k] >= 0) vb[o->mu_prev[k]] += cp * o->juv[k];
-        }
-        for (int k = 0; k < o->blk_nnz; k++)
-            vb[k] *= o->row_inv[o->blk_row[k]];
+        if ((rc = dae_jacobians(o))) break;
+        block_values(o, &o->blk, o->cx, 1.0 / o->h[i], values + (size_t)(i - 1) * o->blk.nnz);
+    }
+    if (!rc && o->n0) {
+        lo_ocp_initial_point(o, z);
+        if (!(rc = dae_jacobians(o)))
+            block_values(o, &o->blk0, 0.0, 1.0 / o->h[1],
+                         values + (size_t)(o->n - 1) * o->blk.nnz);
     }
     o->stats.n_jac++;
     o->stats.seconds += lo_mono() - t0;
@@ -794,7 +921,7 @@ void lo_ocp_xdot(const lo_ocp *o, const double *z, double *xdot)
 void lo_ocp_row_name(const lo_ocp *o, int r, char *buf, size_t len)
 {
     if (!buf || len == 0) return;
-    if (r >= 0) r %= o->nf;
+    if (r >= 0) r = lo_ocp_row_dae(o, r);
     if (o->dae.row_name && r >= 0) {
         o->dae.row_name(o->dae.ctx, r, buf, len);
         buf[len - 1] = '\0';
@@ -818,7 +945,7 @@ void lo_ocp_var_name(const lo_ocp *o, int v, char *buf, size_t len)
 
 int lo_ocp_row_node(const lo_ocp *o, int row)
 {
-    return row / o->nf + 1;
+    return row < (o->n - 1) * o->nf ? row / o->nf + 1 : 0;
 }
 
 void lo_ocp_var_of(const lo_ocp *o, int zi, int *node, int *v)

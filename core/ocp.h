@@ -14,8 +14,42 @@
  *   backward Euler (default): x_c = x_i,              u_c = u_i,              t_c = t_i
  *   midpoint:                 x_c = (x_{i-1}+x_i)/2,  u_c = (u_{i-1}+u_i)/2,  t_c = (t_{i-1}+t_i)/2
  * and in both xdot_c = (x_i - x_{i-1})/h_i. Constraints: f(x_c, xdot_c, u_c) = 0 for i = 1..N-1,
- * row (i-1) nf + r for residual r. With backward Euler u_0 enters neither constraints nor
- * objective (it is reported but meaningless); the caller may fix it.
+ * row (i-1) nf + r for residual r; then, when declared (lo_ocp_set_initial_rows), a chosen set
+ * of residual rows also at node 0, rows (N-1) nf + k (see "Node 0" below). With backward Euler
+ * and no initial rows on u, u_0 enters neither constraints nor objective (it is reported but
+ * meaningless; lo_ocp_controls_at_node0); the caller may fix it.
+ *
+ * Node 0. The intervals' constraints reach x_0 only through interval 1's difference quotient,
+ * so a state whose value at node 0 neither a bound nor an initial condition fixes is free there:
+ * for the skier the muscles' fibre lengths and activations (a 120-node solve had 123 kN of vasti
+ * force at node 0, and through lce_0 the first interval's lcedot and so node 1's muscle forces
+ * were nearly free too). lo_ocp_set_initial_rows imposes chosen rows r also at
+ *   p_0 = (x_0, (x_1 - x_0)/h_1, u_0),
+ * node 0's own state and control with the first interval's difference quotient: nodes 0 and 1
+ * share one xdot, as if interval 1's point moved to its left end (the interval map with weight 0
+ * on node 1, which is how ocp.c and ocp_hessian.c build it). Only rows that are first order in
+ * states free at node 0 may be declared: each such row adds one equation for node 0's own value
+ * of its state (and u_0), which the dynamics imply anyway as h_1 -> 0. The kinematic rows
+ * qdot - dq/dt = 0 are the counter-example: imposed at node 0 and at node 1 with the one
+ * quotient (q_1 - q_0)/h_1 they give qdot_0 = qdot_1 (backward Euler; with the midpoint's
+ * (qdot_0 + qdot_1)/2 the same), so the multibody rows of interval 1 see the acceleration
+ * (qdot_1 - qdot_0)/h_1 = 0 and demand static equilibrium at t_1: infeasible in flight, where
+ * gravity accelerates every body. The multibody rows at node 0 (without the kinematic ones) would
+ * put interval 1's one acceleration into the equations of motion at two states, (q_0, qdot_0)
+ * and (q_1, qdot_1); the rows of the trunk's three coordinates contain no muscle force and no
+ * control, so they become conditions between the fixed initial posture and node 1 that the
+ * dynamics do not imply (their second-order terms differ by O(h_1)). The muscles' rows are first
+ * order in their own states (da/dt from a and u; dlce/dt from lce, a and q): at node 0 they
+ * make a_0 an activation reachable from u_0 and lce_0 the fibre length consistent with
+ * (a_0, q_0), so node 0's muscle forces lie on the force-velocity curve, and the first
+ * interval's adot and lcedot are one backward-Euler step of the same equations seen from both
+ * ends.
+ *
+ * What a user sees: the result's node 0 (its states, its muscle forces, its xdot, which
+ * lo_ocp_xdot gives node 1's) satisfies the declared rows to the constraint tolerance; u_0
+ * becomes meaningful when a declared row depends on u. The multipliers of node 0's rows are the
+ * last n0 of lambda, so a stored lambda of another layout must not be handed to this problem
+ * (api/runner.c checks the count, result files store it).
  *
  * Quadrature, consistent with the scheme: integral g dt ~ sum_i h_i g(point c of interval i)
  * (rectangle rule on nodes 1..N-1 for backward Euler, midpoint rule for midpoint); a term with a
@@ -83,6 +117,10 @@ struct lo_model;
  * "activation/<muscle>", "contraction/<muscle>", variable names lo_state_name() and
  * "u/<muscle>". Defined in ocp_model.c. */
 int lo_ocp_dae_from_model(struct lo_model *m, lo_dae *dae, lo_error *err);
+/* The skier's rows to impose at node 0 too (lo_ocp_set_initial_rows, "Node 0" above): every
+ * row of kind activation and contraction (model_names.h, lo_row_kind), in row order. Writes at
+ * most cap indices into rows; returns how many there are (32 for 16 muscles). */
+int lo_ocp_model_initial_rows(int *rows, int cap);
 
 enum lo_ocp_scheme { LO_SCHEME_BACKWARD_EULER = 0, LO_SCHEME_MIDPOINT = 1 };
 
@@ -108,7 +146,19 @@ const double *lo_ocp_times(const lo_ocp *ocp); /* [n] borrowed */
 const lo_dae *lo_ocp_dae(const lo_ocp *ocp);   /* borrowed copy of the dae struct */
 enum lo_ocp_scheme lo_ocp_scheme_of(const lo_ocp *ocp);
 int lo_ocp_nvar(const lo_ocp *ocp); /* n (nx + nu) */
-int lo_ocp_ncon(const lo_ocp *ocp); /* (n - 1) nf */
+int lo_ocp_ncon(const lo_ocp *ocp); /* (n - 1) nf + n0 */
+
+/* Imposes the DAE rows rows[nrows] (distinct, 0..nf-1; first-order rows only, "Node 0" above)
+ * also at node 0, as NLP rows (n - 1) nf + k in the order given; nrows = 0 removes them. Copies
+ * rows; drops the Hessian's pattern (rebuilt at the next lo_ocp_hess_* call). Call before a
+ * solve: it changes ncon and the Jacobian's pattern. 0 or LO_EINVAL naming the row. */
+int lo_ocp_set_initial_rows(lo_ocp *ocp, int nrows, const int *rows, lo_error *err);
+/* The number n0 of node-0 rows, and (rows not NULL) the rows (borrowed, NULL when none). */
+int lo_ocp_initial_rows(const lo_ocp *ocp, const int **rows);
+/* The DAE residual (0..nf-1) of NLP constraint row `row`, or -1 out of range. */
+int lo_ocp_row_dae(const lo_ocp *ocp, int row);
+/* 1 when u_0 enters the constraints (midpoint, or a node-0 row that depends on u), else 0. */
+int lo_ocp_controls_at_node0(const lo_ocp *ocp);
 
 /* Bounds of variable v (0..nx+nu-1: states then controls) at one node, or at every node when
  * node = -1. lo may be -INFINITY, hi +INFINITY; lo <= hi required. lo_ocp_fix sets lo = hi =
@@ -172,7 +222,8 @@ int lo_ocp_set_weight(lo_ocp *ocp, int k, double weight, lo_error *err);
  * the residuals in their own units: for benchmarks). The variables' nominal sizes are not applied
  * here; the solver may use them (IPOPT user-scaling, ipopt_adapter.c). */
 int lo_ocp_set_row_scaling(lo_ocp *ocp, int on);
-/* 1/row nominal of every NLP constraint row's DAE residual: [nf] (borrowed; all 1 when off). */
+/* 1/row nominal of every DAE residual: [nf] (borrowed; all 1 when off); NLP row k's factor is
+ * that of its residual lo_ocp_row_dae(ocp, k). */
 const double *lo_ocp_row_inv_nominal(const lo_ocp *ocp);
 /* Nominal size of variable v (0..nx+nu-1) [its units], 1 without a nominal callback. */
 const double *lo_ocp_var_nominal(const lo_ocp *ocp);
@@ -260,6 +311,7 @@ typedef struct lo_ocp_hess_info {
     int probed;      /* points the pattern was probed at (0: structural product) */
     int node_nnz;    /* lower-triangle entries of one node's diagonal block */
     int coupling_nnz; /* entries of the block between node i and node i-1 */
+    int initial_nnz; /* entries only node 0's rows add (at the end of the pattern) */
     int nnz;         /* whole NLP */
 } lo_ocp_hess_info;
 int lo_ocp_hess_info_get(lo_ocp *ocp, lo_ocp_hess_info *info);
@@ -275,7 +327,8 @@ void lo_ocp_xdot(const lo_ocp *ocp, const double *z, double *xdot);
  * and the name of variable v (0..nx+nu-1). */
 void lo_ocp_row_name(const lo_ocp *ocp, int r, char *buf, size_t len);
 void lo_ocp_var_name(const lo_ocp *ocp, int v, char *buf, size_t len);
-/* The node a constraint row belongs to (the interval's right end i, 1..n-1) and the variable
+/* The node a constraint row belongs to (the interval's right end i, 1..n-1; 0 for node 0's
+ * rows) and the variable
  * (0..nx+nu-1) and node of an NLP variable index. */
 int lo_ocp_row_node(const lo_ocp *ocp, int row);
 void lo_ocp_var_of(const lo_ocp *ocp, int zi, int *node, int *v);

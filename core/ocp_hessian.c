@@ -101,6 +101,16 @@ struct ocp_hess {
     int *d_r, *d_c; /* [nD] node-local variables, r >= c */
     int *o_r, *o_c; /* [nO] o_r of node i, o_c of node i-1 */
     int *ddiag, *odiag; /* [nv] positions of (v, v) in D and in O */
+    /* node 0's rows (lo_ocp_set_initial_rows): their H_p at node 0's point, scattered through
+     * the interval map with weight 0 on node 1 into D_0, D_1, O_1 and, where those lack the
+     * entry, into nX extra entries after the regular blocks */
+    int nsc0;
+    int *sc0_src;          /* [nsc0] H_p entry */
+    size_t *sc0_abs;       /* [nsc0] position in the NLP Hessian's values */
+    unsigned char *sc0_pow; /* [nsc0] power of 1/h_1 */
+    double *sc0_c0;        /* [nsc0] */
+    int nX;
+    int *x_r, *x_c;        /* [nX] NLP row, column (row >= col) */
     /* work */
     double *p, *pp, *g0, *g1, *g2, *hp, *eps;
     double *fb, *jx, *jxd, *ju;
@@ -133,6 +143,12 @@ void lo_ocp_hess_free(struct ocp_hess *h)
     free(h->o_c);
     free(h->ddiag);
     free(h->odiag);
+    free(h->sc0_src);
+    free(h->sc0_abs);
+    free(h->sc0_pow);
+    free(h->sc0_c0);
+    free(h->x_r);
+    free(h->x_c);
     free(h->p);
     free(h->pp);
     free(h->g0);
@@ -238,20 +254,64 @@ typedef struct combo {
     int pow;   /* power of 1/h */
 } combo;
 
-/* How p variable a depends on the interval's nodes: 1 or 2 combos. */
-static int combos_of(const lo_ocp *o, int a, combo *c)
+/* How p variable a depends on the two nodes of a point with weight cx on the right node
+ * (x_c = cx x_i + (1 - cx) x_{i-1}, u_c alike, xdot_c = (x_i - x_{i-1})/h): 1 or 2 combos; a
+ * zero weight gives none. Intervals: cx = o->cx; node 0's rows: cx = 0 on interval 1. */
+static int combos_of(const lo_ocp *o, double cx, int a, combo *c)
 {
     int nx = o->nx, n = 0;
-    double cx = o->cx;
     if (a < nx || a >= 2 * nx) {
         int v = a < nx ? a : a - nx;
-        c[n++] = (combo){v, 1, cx, 0};
-        if (cx < 1.0) c[n++] = (combo){v, 0, 1.0 - cx, 0};
+        if (cx > 0) c[n++] = (combo){v, 1, cx, 0};
+        if (cx < 1) c[n++] = (combo){v, 0, 1.0 - cx, 0};
     } else {
         int v = a - nx;
         c[n++] = (combo){v, 1, 1.0, 1};
         c[n++] = (combo){v, 0, -1.0, 1};
     }
+    return n;
+}
+
+/* One contribution of an H_p entry to the two nodes' blocks: kind 0 D of the left node, 1 D of
+ * the right node, 2 O between them (r of the right node, c of the left), coefficient c0 h^-pow. */
+typedef struct hterm {
+    int src, kind, r, c, pow;
+    double c0;
+} hterm;
+
+/* Every contribution of the H_p entries (pidx >= 0; with keep, only where keep[a np + b]) of a
+ * point with weight cx on the right node: the chain rule A^T H_p A of the map, as entries.
+ * out[] may be NULL (counting). Returns their number. */
+static int point_terms(const lo_ocp *o, const int *pidx, int np, double cx,
+                       const unsigned char *keep, hterm *out)
+{
+    combo ca[2], cb[2];
+    int n = 0;
+    for (int b = 0; b < np; b++)
+        for (int a = b; a < np; a++) {
+            int e = pidx[(size_t)a * np + b];
+            if (e < 0 || (keep && !keep[(size_t)a * np + b])) continue;
+            int na = combos_of(o, cx, a, ca), nb = combos_of(o, cx, b, cb);
+            for (int s = 0; s < na; s++)
+                for (int t = 0; t < nb; t++) {
+                    if (a == b && t < s) continue; /* unordered pairs of one variable */
+                    combo x = ca[s], y = cb[t];
+                    double f = 1.0;
+                    if (a != b && x.v == y.v && x.side == y.side) f = 2.0;
+                    hterm ht = {e, 0, 0, 0, x.pow + y.pow, f * x.c0 * y.c0};
+                    if (x.side == y.side) {
+                        ht.kind = x.side; /* D of node i-1 or i */
+                        ht.r = x.v > y.v ? x.v : y.v;
+                        ht.c = x.v > y.v ? y.v : x.v;
+                    } else {
+                        ht.kind = 2;
+                        ht.r = x.side ? x.v : y.v; /* node i */
+                        ht.c = x.side ? y.v : x.v; /* node i-1 */
+                    }
+                    if (out) out[n] = ht;
+                    n++;
+                }
+        }
     return n;
 }
 
@@ -325,6 +385,75 @@ static int probe(lo_ocp *o, struct ocp_hess *h, const double *z, unsigned char *
     return ok;
 }
 
+/* Node 0's block (ocp.h, "Node 0"): the H_p entries that the declared rows can reach (the FD
+ * pattern S restricted to their structural product vars(r) x vars(r), so the multibody rows'
+ * entries, zero there, are not scattered), mapped by the interval map with weight 0 on node 1
+ * (x_0, (x_1 - x_0)/h_1, u_0) to D_0, D_1 and O_1, found in the regular blocks' numbering Dm, Om
+ * where they are and appended as extra entries where not (e.g. (lce_1, q_0) from the
+ * contraction rows' d2/dlcedot dq: an interval's O block has (q_i, lce_{i-1}), its transpose).
+ * rowvars, nrv: every DAE row's p variables. 0 or LO_ENOMEM. */
+static int initial_block(lo_ocp *o, struct ocp_hess *h, const int *pidx, const unsigned char *S,
+                         const int *rowvars, const int *nrv, const int *Dm, const int *Om)
+{
+    int np = h->np, nv = o->nv, n = o->n;
+    h->nsc0 = h->nX = 0;
+    if (o->n0 == 0) return 0;
+    unsigned char *keep = calloc((size_t)np * np, 1);
+    int *xmap = malloc((size_t)3 * nv * nv * sizeof(int));
+    hterm *t0 = NULL;
+    int rc = LO_ENOMEM;
+    if (!keep || !xmap) goto out;
+    for (int q = 0; q < o->n0; q++) {
+        const int *vr = rowvars + (size_t)o->rows0[q] * np;
+        for (int a = 0; a < nrv[o->rows0[q]]; a++)
+            for (int b = 0; b < nrv[o->rows0[q]]; b++) {
+                size_t k = (size_t)vr[a] * np + vr[b];
+                keep[k] = S[k];
+            }
+    }
+    int nt = point_terms(o, pidx, np, 0.0, keep, NULL);
+    t0 = malloc(((size_t)nt + 1) * sizeof(hterm));
+    h->sc0_src = malloc(((size_t)nt + 1) * sizeof(int));
+    h->sc0_abs = malloc(((size_t)nt + 1) * sizeof(size_t));
+    h->sc0_pow = malloc((size_t)nt + 1);
+    h->sc0_c0 = malloc(((size_t)nt + 1) * sizeof(double));
+    h->x_r = malloc(((size_t)nt + 1) * sizeof(int));
+    h->x_c = malloc(((size_t)nt + 1) * sizeof(int));
+    if (!t0 || !h->sc0_src || !h->sc0_abs || !h->sc0_pow || !h->sc0_c0 || !h->x_r || !h->x_c)
+        goto out;
+    point_terms(o, pidx, np, 0.0, keep, t0);
+    for (size_t k = 0; k < (size_t)3 * nv * nv; k++)
+        xmap[k] = -1;
+    size_t per = (size_t)h->nD + h->nO, reg = (size_t)n * h->nD + (size_t)(n - 1) * h->nO;
+    for (int q = 0; q < nt; q++) {
+        const hterm *ht = &t0[q];
+        size_t rcix = (size_t)ht->r * nv + ht->c;
+        int pos = (ht->kind == 2 ? Om : Dm)[rcix];
+        size_t abs;
+        if (pos >= 0) {
+            /* D_0 at 0, D_1 at per, O_1 at per - nO (ocp_hessian.c's essay: [D_0, O_1, D_1, ...]) */
+            abs = (ht->kind == 0 ? 0 : ht->kind == 1 ? per : per - (size_t)h->nO) + (size_t)pos;
+        } else {
+            int *xm = &xmap[(size_t)ht->kind * nv * nv + rcix];
+            if (*xm < 0) {
+                *xm = h->nX++;
+                h->x_r[*xm] = (ht->kind == 0 ? 0 : nv) + ht->r;
+                h->x_c[*xm] = (ht->kind == 1 ? nv : 0) + ht->c;
+            }
+            abs = reg + (size_t)*xm;
+        }
+        h->sc0_src[q] = ht->src;
+        h->sc0_abs[q] = abs;
+        h->sc0_pow[q] = (unsigned char)ht->pow;
+        h->sc0_c0[q] = ht->c0;
+    }
+    h->nsc0 = nt;
+    rc = 0;
+out:
+    free(keep), free(xmap), free(t0);
+    return rc;
+}
+
 static int hess_build(lo_ocp *o, const double *z)
 {
     int nx = o->nx, nu = o->nu, nv = o->nv, np = 2 * nx + nu;
@@ -340,6 +469,7 @@ static int hess_build(lo_ocp *o, const double *z)
     int *best = malloc((size_t)np * sizeof(int));
     int *pidx = malloc((size_t)np * np * sizeof(int));
     int *Dm = malloc((size_t)nv * nv * sizeof(int)), *Om = malloc((size_t)nv * nv * sizeof(int));
+    hterm *terms = NULL;
     int rc = LO_ENOMEM;
     if (!h || !S || !Sw || !count || !mem || !nmem || !rowvars || !nrv || !deg || !order || !best ||
         !pidx || !Dm || !Om)
@@ -478,84 +608,56 @@ static int hess_build(lo_ocp *o, const double *z)
         h->rec_entry = e2, h->rec_row = r2, h->rec_var = v2;
     }
 
-    /* NLP blocks: what the H_p entries reach, plus every diagonal */
+    /* NLP blocks: what the intervals' H_p entries reach, plus every diagonal */
     for (size_t k = 0; k < (size_t)nv * nv; k++)
         Dm[k] = Om[k] = 0;
     for (int v = 0; v < nv; v++)
         Dm[(size_t)v * nv + v] = Om[(size_t)v * nv + v] = 1;
-    combo ca[2], cb[2];
-    for (int pass = 0; pass < 2; pass++) {
-        /* pass 0 marks the blocks, pass 1 writes the scatter */
-        int nsc = 0;
-        for (int b = 0; b < np; b++)
-            for (int a = b; a < np; a++) {
-                int e = pidx[(size_t)a * np + b];
-                if (e < 0) continue;
-                int na = combos_of(o, a, ca), nb = combos_of(o, b, cb);
-                for (int s = 0; s < na; s++)
-                    for (int t = 0; t < nb; t++) {
-                        if (a == b && t < s) continue; /* unordered pairs of one variable */
-                        combo x = ca[s], y = cb[t];
-                        double f = 1.0;
-                        if (a != b && x.v == y.v && x.side == y.side) f = 2.0;
-                        int kind, r, c;
-                        if (x.side == y.side) {
-                            kind = x.side; /* D of node i-1 or i */
-                            r = x.v > y.v ? x.v : y.v;
-                            c = x.v > y.v ? y.v : x.v;
-                        } else {
-                            kind = 2;
-                            r = x.side ? x.v : y.v; /* node i */
-                            c = x.side ? y.v : x.v; /* node i-1 */
-                        }
-                        int *M = kind == 2 ? Om : Dm;
-                        if (pass == 0) {
-                            M[(size_t)r * nv + c] = 1;
-                        } else {
-                            h->sc_src[nsc] = e;
-                            h->sc_pos[nsc] = M[(size_t)r * nv + c];
-                            h->sc_kind[nsc] = (unsigned char)kind;
-                            h->sc_pow[nsc] = (unsigned char)(x.pow + y.pow);
-                            h->sc_c0[nsc] = f * x.c0 * y.c0;
-                        }
-                        nsc++;
-                    }
-            }
-        if (pass == 0) {
-            h->nsc = nsc;
-            h->sc_src = malloc(((size_t)nsc + 1) * sizeof(int));
-            h->sc_pos = malloc(((size_t)nsc + 1) * sizeof(int));
-            h->sc_kind = malloc((size_t)nsc + 1);
-            h->sc_pow = malloc((size_t)nsc + 1);
-            h->sc_c0 = malloc(((size_t)nsc + 1) * sizeof(double));
-            if (!h->sc_src || !h->sc_pos || !h->sc_kind || !h->sc_pow || !h->sc_c0) goto out;
-            /* number the blocks' entries (column-major, lower triangle for D) */
-            h->nD = h->nO = 0;
-            for (int c = 0; c < nv; c++)
-                for (int r = 0; r < nv; r++) {
-                    size_t k = (size_t)r * nv + c;
-                    Dm[k] = (r >= c && Dm[k]) ? h->nD++ : -1;
-                    Om[k] = Om[k] ? h->nO++ : -1;
-                }
-            h->d_r = malloc(((size_t)h->nD + 1) * sizeof(int));
-            h->d_c = malloc(((size_t)h->nD + 1) * sizeof(int));
-            h->o_r = malloc(((size_t)h->nO + 1) * sizeof(int));
-            h->o_c = malloc(((size_t)h->nO + 1) * sizeof(int));
-            h->ddiag = malloc((size_t)nv * sizeof(int));
-            h->odiag = malloc((size_t)nv * sizeof(int));
-            if (!h->d_r || !h->d_c || !h->o_r || !h->o_c || !h->ddiag || !h->odiag) goto out;
-            for (int c = 0; c < nv; c++)
-                for (int r = 0; r < nv; r++) {
-                    size_t k = (size_t)r * nv + c;
-                    if (Dm[k] >= 0) h->d_r[Dm[k]] = r, h->d_c[Dm[k]] = c;
-                    if (Om[k] >= 0) h->o_r[Om[k]] = r, h->o_c[Om[k]] = c;
-                }
-            for (int v = 0; v < nv; v++) {
-                h->ddiag[v] = Dm[(size_t)v * nv + v];
-                h->odiag[v] = Om[(size_t)v * nv + v];
-            }
+    h->nsc = point_terms(o, pidx, np, o->cx, NULL, NULL);
+    terms = malloc(((size_t)h->nsc + 1) * sizeof(hterm));
+    h->sc_src = malloc(((size_t)h->nsc + 1) * sizeof(int));
+    h->sc_pos = malloc(((size_t)h->nsc + 1) * sizeof(int));
+    h->sc_kind = malloc((size_t)h->nsc + 1);
+    h->sc_pow = malloc((size_t)h->nsc + 1);
+    h->sc_c0 = malloc(((size_t)h->nsc + 1) * sizeof(double));
+    if (!terms || !h->sc_src || !h->sc_pos || !h->sc_kind || !h->sc_pow || !h->sc_c0) goto out;
+    point_terms(o, pidx, np, o->cx, NULL, terms);
+    for (int q = 0; q < h->nsc; q++)
+        (terms[q].kind == 2 ? Om : Dm)[(size_t)terms[q].r * nv + terms[q].c] = 1;
+    /* number the blocks' entries (column-major, lower triangle for D) */
+    h->nD = h->nO = 0;
+    for (int c = 0; c < nv; c++)
+        for (int r = 0; r < nv; r++) {
+            size_t k = (size_t)r * nv + c;
+            Dm[k] = (r >= c && Dm[k]) ? h->nD++ : -1;
+            Om[k] = Om[k] ? h->nO++ : -1;
         }
+    h->d_r = malloc(((size_t)h->nD + 1) * sizeof(int));
+    h->d_c = malloc(((size_t)h->nD + 1) * sizeof(int));
+    h->o_r = malloc(((size_t)h->nO + 1) * sizeof(int));
+    h->o_c = malloc(((size_t)h->nO + 1) * sizeof(int));
+    h->ddiag = malloc((size_t)nv * sizeof(int));
+    h->odiag = malloc((size_t)nv * sizeof(int));
+    if (!h->d_r || !h->d_c || !h->o_r || !h->o_c || !h->ddiag || !h->odiag) goto out;
+    for (int c = 0; c < nv; c++)
+        for (int r = 0; r < nv; r++) {
+            size_t k = (size_t)r * nv + c;
+            if (Dm[k] >= 0) h->d_r[Dm[k]] = r, h->d_c[Dm[k]] = c;
+            if (Om[k] >= 0) h->o_r[Om[k]] = r, h->o_c[Om[k]] = c;
+        }
+    for (int v = 0; v < nv; v++) {
+        h->ddiag[v] = Dm[(size_t)v * nv + v];
+        h->odiag[v] = Om[(size_t)v * nv + v];
     }
+    for (int q = 0; q < h->nsc; q++) {
+        h->sc_src[q] = terms[q].src;
+        h->sc_pos[q] = (terms[q].kind == 2 ? Om : Dm)[(size_t)terms[q].r * nv + terms[q].c];
+        h->sc_kind[q] = (unsigned char)terms[q].kind;
+        h->sc_pow[q] = (unsigned char)terms[q].pow;
+        h->sc_c0[q] = terms[q].c0;
+    }
+    if ((rc = initial_block(o, h, pidx, S, rowvars, nrv, Dm, Om)) != 0) goto out;
+    rc = LO_ENOMEM;
 
     /* work arrays */
     h->p = calloc((size_t)np, sizeof(double));
@@ -583,7 +685,7 @@ static int hess_build(lo_ocp *o, const double *z)
 out:
     lo_ocp_hess_free(h);
     free(S), free(Sw), free(count), free(mem), free(nmem), free(rowvars), free(nrv), free(deg);
-    free(order), free(best), free(pidx), free(Dm), free(Om);
+    free(order), free(best), free(pidx), free(Dm), free(Om), free(terms);
     return rc;
 }
 
@@ -634,7 +736,7 @@ int lo_ocp_hess_nnz(lo_ocp *o)
 {
     int rc = hess_ready(o);
     if (rc) return rc;
-    return o->n * o->hess->nD + (o->n - 1) * o->hess->nO;
+    return o->n * o->hess->nD + (o->n - 1) * o->hess->nO + o->hess->nX;
 }
 
 static size_t d_base(const struct ocp_hess *h, int k)
@@ -660,6 +762,9 @@ void lo_ocp_hess_structure(lo_ocp *o, int *rows, int *cols)
         for (int e = 0; e < h->nO; e++)
             rows[b + e] = z0 + h->o_r[e], cols[b + e] = z0 - o->nv + h->o_c[e];
     }
+    size_t reg = (size_t)o->n * h->nD + (size_t)(o->n - 1) * h->nO;
+    for (int e = 0; e < h->nX; e++)
+        rows[reg + e] = h->x_r[e], cols[reg + e] = h->x_c[e];
 }
 
 int lo_ocp_hess_info_get(lo_ocp *o, lo_ocp_hess_info *info)
@@ -674,7 +779,8 @@ int lo_ocp_hess_info_get(lo_ocp *o, lo_ocp_hess_info *info)
     info->probed = h->probed;
     info->node_nnz = h->nD;
     info->coupling_nnz = h->nO;
-    info->nnz = o->n * h->nD + (o->n - 1) * h->nO;
+    info->initial_nnz = h->nX;
+    info->nnz = o->n * h->nD + (o->n - 1) * h->nO + h->nX;
     return 0;
 }
 
@@ -805,7 +911,7 @@ int lo_ocp_eval_hessian(lo_ocp *o, const double *z, double sigma, const double *
     if (rc) return rc;
     struct ocp_hess *h = o->hess;
     int n = o->n, nx = o->nx;
-    size_t nnz = (size_t)n * h->nD + (size_t)(n - 1) * h->nO;
+    size_t nnz = (size_t)n * h->nD + (size_t)(n - 1) * h->nO + (size_t)h->nX;
     memset(values, 0, nnz * sizeof(double));
     double cs[LO_OCP_MAX_TERMS], gs[LO_OCP_MAX_TERMS];
     for (int i = 1; i < n && !rc; i++) {
@@ -860,6 +966,30 @@ int lo_ocp_eval_hessian(lo_ocp *o, const double *z, double sigma, const double *
         double *blk[3] = {values + d_base(h, i - 1), values + d_base(h, i), values + o_base(h, i)};
         for (int s = 0; s < h->nsc; s++)
             blk[h->sc_kind[s]][h->sc_pos[s]] += h->sc_c0[s] * ihp[h->sc_pow[s]] * h->hp[h->sc_src[s]];
+    }
+    /* node 0's rows: their multipliers only (no objective term lives at node 0), the same
+     * differences at node 0's point, the scatter of the map with weight 0 on node 1 */
+    if (!rc && h->nsc0 > 0) {
+        double t0p = lo_ocp_initial_point(o, z), ih = 1.0 / o->h[1];
+        memcpy(h->p, o->pc, (size_t)nx * sizeof(double));
+        memcpy(h->p + nx, o->xdc, (size_t)nx * sizeof(double));
+        memcpy(h->p + 2 * nx, o->pc + nx, (size_t)o->nu * sizeof(double));
+        const double *lam_row = lambda + (size_t)(n - 1) * o->nf;
+        double *lam = o->lam_s;
+        int any = 0;
+        memset(lam, 0, (size_t)o->nf * sizeof(double));
+        for (int k = 0; k < o->n0; k++) {
+            int r = o->rows0[k];
+            lam[r] = lam_row[k] * o->row_inv[r];
+            any |= lam[r] != 0.0;
+        }
+        for (int k = 0; k < o->nterms; k++)
+            cs[k] = 0.0;
+        memset(h->hp, 0, (size_t)h->pnnz * sizeof(double));
+        if (any) rc = interval_fd(o, h, t0p, lam, cs);
+        double ihp[3] = {1.0, ih, ih * ih};
+        for (int s = 0; s < h->nsc0 && !rc; s++)
+            values[h->sc0_abs[s]] += h->sc0_c0[s] * ihp[h->sc0_pow[s]] * h->hp[h->sc0_src[s]];
     }
     /* du regularisation: w s sum (u_i - u_{i-1})^2, between the nodes directly */
     for (int k = 0; k < o->nterms && !rc && sigma != 0; k++) {

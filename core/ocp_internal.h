@@ -28,6 +28,20 @@ typedef struct ocp_term {
     int nres;
 } ocp_term;
 
+/* The Jacobian of a block of constraint rows that depends on two neighbouring nodes (local
+ * columns c < nv: the left node, else the right one) through a collocation point with weight cx
+ * on the right node (ocp.c): the intervals' block (cx = 1 or 1/2, every DAE row) and node 0's
+ * (cx = 0, the declared initial rows). The local pattern is column-sorted, each entry once; the
+ * maps take every DAE Jacobian entry to its one or two local positions (-1: none). */
+typedef struct ocp_jblock {
+    int nnz;
+    int *row, *col; /* [nnz] local row (an interval's: the DAE row; node 0's: index into rows0) */
+    int *drow;      /* [nnz] the DAE row of the entry (its row scaling) */
+    int *mx_cur, *mx_prev;   /* [jx->nnz] */
+    int *mxd_cur, *mxd_prev; /* [jxdot->nnz] */
+    int *mu_cur, *mu_prev;   /* [ju->nnz] */
+} ocp_jblock;
+
 struct lo_ocp {
     lo_dae dae;
     int n, nx, nu, nf, nv;
@@ -38,12 +52,13 @@ struct lo_ocp {
     double *lo, *hi; /* [nvar] */
     int nterms;
     ocp_term terms[LO_OCP_MAX_TERMS];
-    /* Jacobian: local block pattern and maps from DAE entries */
-    int blk_nnz;
-    int *blk_row, *blk_col;  /* [blk_nnz] */
-    int *mx_cur, *mx_prev;   /* [jx->nnz] local position, -1 if none */
-    int *mxd_cur, *mxd_prev; /* [jxdot->nnz] */
-    int *mu_cur, *mu_prev;   /* [ju->nnz] */
+    /* Jacobian: the interval block, and node 0's (lo_ocp_set_initial_rows) */
+    ocp_jblock blk;
+    ocp_jblock blk0;
+    /* DAE rows also imposed at node 0, at (x_0, (x_1 - x_0)/h_1, u_0): NLP rows
+     * (n - 1) nf + k, k = 0..n0-1, after every interval's */
+    int n0;
+    int *rows0; /* [n0] */
     /* work arrays */
     double *pc;               /* [nv] collocation point [x_c, u_c] */
     double *xdc;              /* [nx] xdot_c */
@@ -68,5 +83,7 @@ struct ocp_hess;
 void lo_ocp_hess_free(struct ocp_hess *h);
 /* Fills o->pc, o->xdc with the collocation point of interval i (1..n-1); returns its time (ocp.c). */
 double lo_ocp_colloc_point(lo_ocp *o, const double *z, int i);
+/* Fills o->pc, o->xdc with node 0's point (x_0, (x_1 - x_0)/h_1, u_0); returns t_0 (ocp.c). */
+double lo_ocp_initial_point(lo_ocp *o, const double *z);
 
 #endif

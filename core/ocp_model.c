@@ -10,6 +10,8 @@
  *   rows 50..65  "activation/<muscle>"  He et al. 1991                     [1/s]
  *   rows 66..81  "contraction/<muscle>" McLean et al. 2003 (gait2d form)   [Fmax]
  * Variable names are lo_state_name() ("q/knee_angle_r", "a/vasti_r", ...) and "u/<muscle>".
+ * The activation and contraction rows are the ones imposed at node 0 too
+ * (lo_ocp_model_initial_rows, ocp.h "Node 0"), chosen by their kind (lo_row_kind).
  *
  * Nominal sizes (ocp.h, "Scaling"): the multibody rows of the two translations in body weights
  * (BW = body_mass g [N], lo_model_params_body_weight), of the rotations in body-weight-metres
@@ -33,21 +35,11 @@ static int model_eval(void *ctx, const double *x, const double *xdot, const doub
 
 static void model_row_name(void *ctx, int r, char *buf, size_t len)
 {
-    const char *name = NULL, *kind = "?";
-    if (r >= LO_F_KIN && r < LO_F_MB) {
-        kind = "kinematics";
-        name = lo_coord_name(r - LO_F_KIN);
-    } else if (r >= LO_F_MB && r < LO_F_ACT) {
-        kind = "multibody";
-        name = lo_coord_name(r - LO_F_MB);
-    } else if (r >= LO_F_ACT && r < LO_F_CON) {
-        kind = "activation";
-        name = lo_muscle_name(r - LO_F_ACT);
-    } else if (r >= LO_F_CON && r < LO_NX) {
-        kind = "contraction";
-        name = lo_muscle_name(r - LO_F_CON);
-    }
-    snprintf(buf, len, "%s/%s", kind, name ? name : "?");
+    int kind = lo_row_kind(r), item = lo_row_item(r);
+    const char *name = kind == LO_ROW_KINEMATICS || kind == LO_ROW_MULTIBODY ? lo_coord_name(item)
+                                                                              : lo_muscle_name(item);
+    const char *kn = lo_row_kind_name(kind);
+    snprintf(buf, len, "%s/%s", kn ? kn : "?", name ? name : "?");
 }
 
 static void model_var_name(void *ctx, int v, char *buf, size_t len)
@@ -92,4 +84,16 @@ int lo_ocp_dae_from_model(struct lo_model *m, lo_dae *dae, lo_error *err)
     if (!dae->jx || !dae->jxdot || !dae->ju)
         return lo_error_set(err, LO_EINTERNAL, "", "the model has no Jacobian patterns");
     return 0;
+}
+
+int lo_ocp_model_initial_rows(int *rows, int cap)
+{
+    int n = 0;
+    for (int r = 0; r < LO_NX; r++) {
+        int kind = lo_row_kind(r);
+        if (kind != LO_ROW_ACTIVATION && kind != LO_ROW_CONTRACTION) continue;
+        if (rows && n < cap) rows[n] = r;
+        n++;
+    }
+    return n;
 }

@@ -201,12 +201,18 @@ static void diag_constraints(lo_ocp_result *r, lo_ocp *ocp, const double *z, dou
     double bestv[WORST_ROWS];
     for (int w = 0; w < WORST_ROWS; w++)
         best[w] = -1, bestv[w] = 0;
+    const int *rows0 = NULL;
+    int n0 = lo_ocp_initial_rows(ocp, &rows0);
     for (int e = 0; e < nf; e++) {
         int kmax = -1;
         double v = 0;
         for (int i = 1; i < r->n; i++) {
             int k = (i - 1) * nf + e;
             if (fabs(g[k]) > v) v = fabs(g[k]), kmax = k;
+        }
+        for (int q = 0; q < n0; q++) {
+            int k = (r->n - 1) * nf + q; /* node 0's rows (ocp.h, "Node 0") */
+            if (rows0[q] == e && fabs(g[k]) > v) v = fabs(g[k]), kmax = k;
         }
         if (kmax < 0 || !(v > o->constr_viol_tol)) continue;
         for (int w = 0; w < WORST_ROWS; w++) {
@@ -225,11 +231,18 @@ static void diag_constraints(lo_ocp_result *r, lo_ocp *ocp, const double *z, dou
         char name[LO_OCP_NAME_MAX];
         lo_ocp_row_name(ocp, best[w], name, sizeof name);
         int i = lo_ocp_row_node(ocp, best[w]);
-        lo_solve_diag_add(r,
-                 "%s constraint violation: %s = %.3g at t = %.4f s (interval %d of %d, "
-                 "[%.4f, %.4f] s)%s",
-                 w == 0 ? "Largest" : "Next", name, g[best[w]], r->t[i], i, r->n - 1, r->t[i - 1],
-                 r->t[i], w == 0 ? "; the dynamics are not satisfied there" : ".");
+        if (i == 0)
+            lo_solve_diag_add(r,
+                     "%s constraint violation: %s = %.3g at t = %.4f s (node 0, with the first "
+                     "interval's difference quotient)%s",
+                     w == 0 ? "Largest" : "Next", name, g[best[w]], r->t[0],
+                     w == 0 ? "; the initial state is not consistent" : ".");
+        else
+            lo_solve_diag_add(r,
+                     "%s constraint violation: %s = %.3g at t = %.4f s (interval %d of %d, "
+                     "[%.4f, %.4f] s)%s",
+                     w == 0 ? "Largest" : "Next", name, g[best[w]], r->t[i], i, r->n - 1,
+                     r->t[i - 1], r->t[i], w == 0 ? "; the dynamics are not satisfied there" : ".");
         if (w == 0 && nviol > 1)
             snprintf(r->diag[r->ndiag - 1] + strlen(r->diag[r->ndiag - 1]),
                      LO_OCP_DIAG_LEN - strlen(r->diag[r->ndiag - 1]),
@@ -245,7 +258,7 @@ static void diag_saturation(lo_ocp_result *r, lo_ocp *ocp, const double *z)
 {
     const double *lo = lo_ocp_lower(ocp), *hi = lo_ocp_upper(ocp);
     int nv = r->nx + r->nu, n = r->n;
-    int first_u = lo_ocp_scheme_of(ocp) == LO_SCHEME_BACKWARD_EULER ? 1 : 0;
+    int first_u = lo_ocp_controls_at_node0(ocp) ? 0 : 1; /* a meaningless u_0 is not reported */
     int rep = 0;
     for (int v = 0; v < nv && rep < SAT_MAX; v++) {
         for (int side = 0; side < 2; side++) {

@@ -21,6 +21,7 @@
 #include "ipopt_adapter.h"
 #include "lo_test.h"
 #include "model.h"
+#include "muscle.h"
 #include "ocp.h"
 
 #define NN  8
@@ -45,7 +46,37 @@ static void crouch(double *q)
 
 /* height: lowest ski point above the snow at t = 0 [m]; v0: hip velocity normal to the snow
  * [m/s]; grav: gravity in the hip data (9.81 for a projectile, 0 for a straight line). */
-static void skier_case(double height, double v0, double grav, int expect_contact)
+/* Node 0's muscles at the solution r: the largest residual of the activation and contraction
+ * rows at node 0's point (x_0, (x_1 - x_0)/h_1, u_0) [1/s, Fmax], evaluated here from the model,
+ * and the largest ratio of a muscle's force to what the force-velocity curve allows at node 0,
+ * Fmax (gmax a + F_PEE(lce) + damping max(lcedot, 0)) (F1 <= 1, F2 <= gmax). */
+static void node0_muscles(lo_model *m, const lo_ocp_result *r, double h1, double *res,
+                          double *ratio, int *worst)
+{
+    const lo_model_params *p = lo_model_params_of(m);
+    const lo_muscle_shared *ms = &p->muscle_shared;
+    const double *x0 = r->x, *x1 = r->x + LO_NX;
+    double xd[LO_NX], f[LO_NX], F[LO_NMUS];
+    for (int k = 0; k < LO_NX; k++)
+        xd[k] = (x1[k] - x0[k]) / h1;
+    ASSERT_INT_EQ(lo_model_eval(m, x0, xd, r->u, f, NULL, NULL, NULL), 0);
+    ASSERT_INT_EQ(lo_model_muscle_forces(m, x0, F, NULL), 0);
+    *res = 0, *ratio = 0, *worst = 0;
+    for (int j = 0; j < LO_NMUS; j++) {
+        *res = fmax(*res, fmax(fabs(f[LO_F_ACT + j]), fabs(f[LO_F_CON + j])));
+        double lce = x0[LO_X_LCE + j], pee;
+        lo_muscle_pee(&p->muscles[j], ms, lce, &pee, NULL);
+        double cap = p->muscles[j].fmax * (ms->gmax * x0[LO_X_A + j] + pee +
+                                           ms->damping * fmax(xd[LO_X_LCE + j], 0.0));
+        double q = F[j] / (cap + 1.0);
+        if (q > *ratio) *ratio = q, *worst = j;
+    }
+}
+
+/* initial_rows: impose the muscles' rows at node 0 too (ocp.h, "Node 0"; u_0 is then free and
+ * meaningful); without them u_0 is fixed, as it enters nothing. */
+static void skier_case(double height, double v0, double grav, int expect_contact,
+                       int initial_rows)
 {
     lo_model_params mp;
     lo_model_params_default(&mp);
@@ -76,6 +107,20 @@ static void skier_case(double height, double v0, double grav, int expect_contact
     EXPECT_STR_EQ(name, "multibody/knee_angle_r");
     lo_ocp_var_name(o, LO_NX + LO_M_VASTI_R, name, sizeof name);
     EXPECT_STR_EQ(name, "u/vasti_r");
+    int rows0[LO_NX], n0 = initial_rows ? lo_ocp_model_initial_rows(rows0, LO_NX) : 0;
+    ASSERT_INT_EQ(lo_ocp_set_initial_rows(o, n0, rows0, &err), 0);
+    EXPECT_INT_EQ(lo_ocp_ncon(o), (NN - 1) * LO_NX + n0);
+    EXPECT_INT_EQ(lo_ocp_controls_at_node0(o), initial_rows);
+    if (initial_rows) {
+        EXPECT_INT_EQ(n0, 2 * LO_NMUS);
+        /* node 0's rows come after the intervals', named as the DAE's, at node 0 */
+        int last = (NN - 1) * LO_NX + n0 - 1;
+        lo_ocp_row_name(o, last, name, sizeof name);
+        EXPECT_STR_EQ(name, "contraction/tibialis_anterior_l");
+        EXPECT_INT_EQ(lo_ocp_row_node(o, last), 0);
+        EXPECT_INT_EQ(lo_ocp_row_dae(o, last), LO_F_CON + LO_NMUS - 1);
+        EXPECT_INT_EQ(lo_ocp_row_node(o, (NN - 1) * LO_NX - 1), NN - 1);
+    }
 
     double data[9 * NN], sigma[9];
     for (int s = 0; s < 9; s++) {
@@ -98,7 +143,7 @@ static void skier_case(double height, double v0, double grav, int expect_contact
         ASSERT_INT_EQ(lo_ocp_set_bounds(o, -1, LO_NX + j, 0.0, 1.0, &err), 0);
         ASSERT_INT_EQ(lo_ocp_set_bounds(o, -1, LO_X_A + j, 0.0, 1.0, &err), 0);
         ASSERT_INT_EQ(lo_ocp_set_bounds(o, -1, LO_X_LCE + j, 0.2, 2.5, &err), 0);
-        ASSERT_INT_EQ(lo_ocp_fix(o, 0, LO_NX + j, 0.05, &err), 0); /* u_0: unused by Euler */
+        if (!initial_rows) ASSERT_INT_EQ(lo_ocp_fix(o, 0, LO_NX + j, 0.05, &err), 0); /* unused */
     }
     /* eq. 3c: the initial hip position equals the data */
     ASSERT_INT_EQ(lo_ocp_fix(o, 0, LO_Q_TRUNK_TX, q[LO_Q_TRUNK_TX], &err), 0);
@@ -146,6 +191,17 @@ static void skier_case(double height, double v0, double grav, int expect_contact
             EXPECT_RANGE(r.x[k * LO_NX + LO_X_A + j], -1e-6, 1 + 1e-6);
         }
     EXPECT_TRUE(r.term[0] >= 0 && r.term[1] > 0 && r.term[2] > 0);
+    /* node 0's muscles: with the rows they hold there and the forces are the curve's */
+    double res0 = 0, ratio0 = 0;
+    int wj = 0;
+    node0_muscles(m, &r, t[1] - t[0], &res0, &ratio0, &wj);
+    fprintf(stderr, "   node 0 (%s): largest muscle-row residual %.3g, largest force / "
+                    "force-velocity bound %.3g (%s)\n",
+            initial_rows ? "muscle rows imposed" : "free", res0, ratio0, lo_muscle_name(wj));
+    if (initial_rows) {
+        EXPECT_TRUE(res0 < 1e-3);
+        EXPECT_TRUE(ratio0 < 1.0);
+    }
     /* the snow carries the skier at the end exactly when the skis have reached it */
     ASSERT_INT_EQ(lo_model_outputs_eval(m, r.x + (NN - 1) * LO_NX, r.xdot + (NN - 1) * LO_NX, &out),
                   0);
@@ -165,19 +221,26 @@ static void skier_case(double height, double v0, double grav, int expect_contact
  * data a projectile path */
 static void test_skier_flight(void)
 {
-    skier_case(0.3, -2.0, 9.81, 0);
+    skier_case(0.3, -2.0, 9.81, 0, 0);
 }
 
 /* a touchdown inside the window: skis 3 cm above the snow, the hip data sinking 5 cm at 1 m/s,
  * so the skis meet the snow after about 30 ms and the snow contact must carry the skier */
 static void test_skier_touchdown(void)
 {
-    skier_case(0.03, -1.0, 0.0, 1);
+    skier_case(0.03, -1.0, 0.0, 1, 0);
+}
+
+/* the touchdown with the muscles' rows at node 0 too */
+static void test_skier_touchdown_initial_rows(void)
+{
+    skier_case(0.03, -1.0, 0.0, 1, 1);
 }
 
 int main(void)
 {
     TEST_RUN(test_skier_flight);
     TEST_RUN(test_skier_touchdown);
+    TEST_RUN(test_skier_touchdown_initial_rows);
     return TEST_DONE();
 }
