@@ -67,8 +67,10 @@ static void check_dae(const lo_dae *d, const double *x, const double *xd, const 
     }
 }
 
+/* n0, rows0: DAE rows imposed at node 0 too (lo_ocp_set_initial_rows); their constraint
+ * values are also checked against the DAE evaluated here at (x_0, (x_1 - x_0)/h_1, u_0). */
 static void check_nlp(const lo_dae *dae, enum lo_ocp_scheme scheme, const double *xlo,
-                      const double *xhi, double ulo, double uhi)
+                      const double *xhi, double ulo, double uhi, int n0, const int *rows0)
 {
     int n = 7, nx = dae->nx, nv = nx + dae->nu;
     double t[7];
@@ -76,6 +78,7 @@ static void check_nlp(const lo_dae *dae, enum lo_ocp_scheme scheme, const double
     lo_ocp *o = NULL;
     lo_error err;
     ASSERT_INT_EQ(lo_ocp_create(dae, n, t, scheme, &o, &err), 0);
+    ASSERT_INT_EQ(lo_ocp_set_initial_rows(o, n0, rows0, &err), 0);
     int track_vars[2] = {0, nx}; /* a state and the control */
     double data[2 * 7], sigma[2] = {0.3, 0.5};
     for (int k = 0; k < 2 * n; k++)
@@ -92,7 +95,7 @@ static void check_nlp(const lo_dae *dae, enum lo_ocp_scheme scheme, const double
 
     int nvar = lo_ocp_nvar(o), m = lo_ocp_ncon(o), nnz = lo_ocp_jac_nnz(o);
     ASSERT_INT_EQ(nvar, n * nv);
-    ASSERT_INT_EQ(m, (n - 1) * dae->nf);
+    ASSERT_INT_EQ(m, (n - 1) * dae->nf + n0);
     double *z = malloc(sizeof(double) * nvar), *grad = malloc(sizeof(double) * nvar);
     double *g0 = malloc(sizeof(double) * m), *gp = malloc(sizeof(double) * m);
     double *gm = malloc(sizeof(double) * m), *jv = malloc(sizeof(double) * nnz);
@@ -115,6 +118,21 @@ static void check_nlp(const lo_dae *dae, enum lo_ocp_scheme scheme, const double
     EXPECT_NEAR(obj, sum, 1e-12 * fabs(sum));
     ASSERT_INT_EQ(lo_ocp_eval_gradient(o, z, grad), 0);
     ASSERT_INT_EQ(lo_ocp_eval_constraints(o, z, g0), 0);
+    if (n0 > 0) {
+        double f[8], xd[8];
+        for (int v = 0; v < nx; v++)
+            xd[v] = (z[nv + v] - z[v]) / (t[1] - t[0]);
+        ASSERT_INT_EQ(dae->eval(dae->ctx, z, xd, z + nx, f, NULL, NULL, NULL), 0);
+        const double *inv = lo_ocp_row_inv_nominal(o);
+        for (int k = 0; k < n0; k++) {
+            int row = (n - 1) * dae->nf + k;
+            EXPECT_NEAR(g0[row], f[rows0[k]] * inv[rows0[k]], 1e-14 * (1 + fabs(f[rows0[k]])));
+            EXPECT_INT_EQ(lo_ocp_row_node(o, row), 0);
+            EXPECT_INT_EQ(lo_ocp_row_dae(o, row), rows0[k]);
+        }
+        fprintf(stderr, "   %s, %d node-0 rows: node 0's first row %.4g\n",
+                scheme ? "midpoint" : "backward Euler", n0, g0[(n - 1) * dae->nf]);
+    }
     ASSERT_INT_EQ(lo_ocp_eval_jacobian(o, z, jv), 0);
     lo_ocp_jac_structure(o, jr, jc);
     for (int k = 0; k < nnz; k++) {
@@ -160,8 +178,12 @@ static void test_pendulum_derivs(void)
     double x[2] = {0.7, -1.2}, xd[2] = {0.4, 2.5}, u[1] = {0.3};
     check_dae(&d, x, xd, u);
     double lo[2] = {-2, -3}, hi[2] = {2, 3};
-    check_nlp(&d, LO_SCHEME_BACKWARD_EULER, lo, hi, -1, 1);
-    check_nlp(&d, LO_SCHEME_MIDPOINT, lo, hi, -1, 1);
+    check_nlp(&d, LO_SCHEME_BACKWARD_EULER, lo, hi, -1, 1, 0, NULL);
+    check_nlp(&d, LO_SCHEME_MIDPOINT, lo, hi, -1, 1, 0, NULL);
+    /* a row at node 0 only for the machinery (physically the pendulum's rows are second order,
+     * ocp.h "Node 0") */
+    int r1[1] = {1};
+    check_nlp(&d, LO_SCHEME_BACKWARD_EULER, lo, hi, -1, 1, 1, r1);
 }
 
 static void test_muscle_derivs(void)
@@ -174,8 +196,12 @@ static void test_muscle_derivs(void)
     check_dae(&d, x, xd, u);
     /* states where the tendon is stretched and the fibre longer than optimal (no kinks) */
     double lo[4] = {0.318, -0.05, 0.05, 1.03}, hi[4] = {0.322, 0.05, 0.9, 1.06};
-    check_nlp(&d, LO_SCHEME_BACKWARD_EULER, lo, hi, 0.05, 0.95);
-    check_nlp(&d, LO_SCHEME_MIDPOINT, lo, hi, 0.05, 0.95);
+    check_nlp(&d, LO_SCHEME_BACKWARD_EULER, lo, hi, 0.05, 0.95, 0, NULL);
+    check_nlp(&d, LO_SCHEME_MIDPOINT, lo, hi, 0.05, 0.95, 0, NULL);
+    /* the muscle's own rows at node 0 too, contraction before activation (any order) */
+    int r0[2] = {3, 2};
+    check_nlp(&d, LO_SCHEME_BACKWARD_EULER, lo, hi, 0.05, 0.95, 2, r0);
+    check_nlp(&d, LO_SCHEME_MIDPOINT, lo, hi, 0.05, 0.95, 2, r0);
 }
 
 static void test_grids(void)
@@ -234,6 +260,24 @@ static void test_setup_errors(void)
     EXPECT_INT_EQ(lo_ocp_add_tracking(o, "tracking", 1, 1, vars, data, sigma, &err), LO_EINVAL);
     EXPECT_INT_EQ(lo_ocp_add_effort(o, "effort", -1, 1, vars, &err), LO_EINVAL);
     EXPECT_INT_EQ(lo_ocp_nterms(o), 0);
+    /* node-0 rows: out of range, listed twice, too many; a good set, then none again */
+    int rows[3] = {1, 2, 1};
+    EXPECT_INT_EQ(lo_ocp_set_initial_rows(o, 2, rows + 1, &err), LO_EINVAL);
+    fprintf(stderr, "   %s\n", err.text);
+    EXPECT_TRUE(strstr(err.text, "row 2") != NULL);
+    rows[0] = 1, rows[1] = 1;
+    EXPECT_INT_EQ(lo_ocp_set_initial_rows(o, 2, rows, &err), LO_EINVAL);
+    fprintf(stderr, "   %s\n", err.text);
+    EXPECT_TRUE(strstr(err.text, "twice") != NULL && strstr(err.text, "omega") == NULL);
+    EXPECT_INT_EQ(lo_ocp_set_initial_rows(o, 3, rows, &err), LO_EINVAL);
+    fprintf(stderr, "   %s\n", err.text);
+    EXPECT_INT_EQ(lo_ocp_initial_rows(o, NULL), 0);
+    EXPECT_INT_EQ(lo_ocp_set_initial_rows(o, 1, rows, &err), 0);
+    EXPECT_INT_EQ(lo_ocp_ncon(o), 2 * 2 + 1);
+    EXPECT_INT_EQ(lo_ocp_jac_nnz(o) > 0, 1);
+    EXPECT_INT_EQ(lo_ocp_set_initial_rows(o, 0, NULL, &err), 0);
+    EXPECT_INT_EQ(lo_ocp_ncon(o), 2 * 2);
+    EXPECT_INT_EQ(lo_ocp_row_dae(o, 4), -1);
     lo_ocp_destroy(o);
     lo_ocp_destroy(NULL);
 

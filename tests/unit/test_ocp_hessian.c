@@ -81,8 +81,11 @@ static void lag_grad(lo_ocp *o, const double *z, double sigma, const double *lam
         out[jc[e]] += lam[jr[e]] * jv[e];
 }
 
+/* The largest |FD| entry of the last check (so a caller can tell that it compared something). */
+static double g_fd_largest;
+
 /* Compares the assembled Hessian with central differences of lag_grad: the worst ratio
- * |H - FD| / tol over all entries must be < 1; prints it. */
+ * |H - FD| / tol over all entries must be < 1; prints it; sets g_fd_largest. */
 static void check(lo_ocp *o, const double *z, double sigma, const double *lam, const char *what)
 {
     int hn = lo_ocp_hess_nnz(o), jn = lo_ocp_jac_nnz(o);
@@ -164,19 +167,25 @@ static void check(lo_ocp *o, const double *z, double sigma, const double *lam, c
     fprintf(stderr, "   %-44s worst |H - FD|/tol %.3g at (%s@%d, %s@%d): H %.6g, FD %.6g\n", what,
             worst, nj, wj / NV, nk, wk / NV, wa, wb);
     EXPECT_TRUE(worst < 1.0);
+    g_fd_largest = 0;
+    for (int k = 0; k < NZ; k++)
+        g_fd_largest = fmax(g_fd_largest, cmax[k]);
     free(hr), free(hc), free(jr), free(jc), free(hv), free(jv), free(H), free(F), free(gp);
     free(gm), free(zz), free(cmax);
 }
 
 static const char *const term_names[] = {"tracking", "effort", "acl", "reg_du", "reg_xdot"};
 
-static void build(enum lo_ocp_scheme scheme, const double *probe_z, lo_ocp **out)
+/* initial: the muscles' rows at node 0 too (ocp.h, "Node 0"), as the study sets them */
+static void build(enum lo_ocp_scheme scheme, const double *probe_z, int initial, lo_ocp **out)
 {
     double t[NN];
     lo_ocp_grid_uniform(0.0, 0.04, NN, t, NULL);
     lo_ocp *o = NULL;
     lo_error err;
     ASSERT_INT_EQ(lo_ocp_create(&g_dae, NN, t, scheme, &o, &err), 0);
+    int rows0[LO_NX], n0 = lo_ocp_model_initial_rows(rows0, LO_NX);
+    if (initial) ASSERT_INT_EQ(lo_ocp_set_initial_rows(o, n0, rows0, &err), 0);
     int tv[4] = {LO_Q_KNEE_R, LO_Q_TRUNK_TY, LO_X_QD + LO_Q_HIP_L, LO_NX + LO_M_VASTI_R};
     double data[4 * NN], sig[4] = {0.05, 0.02, 0.5, 0.2};
     for (int k = 0; k < 4 * NN; k++)
@@ -218,17 +227,22 @@ static void run_scheme(enum lo_ocp_scheme scheme, int structural)
     random_z(-0.02, tmp);
     memcpy(zp + 3 * NV, tmp + 3 * NV, sizeof(double) * 2 * NV);
     lo_ocp *o = NULL;
-    build(scheme, structural ? NULL : zp, &o);
+    build(scheme, structural ? NULL : zp, 1, &o);
     ASSERT_TRUE(o != NULL);
     lo_ocp_hess_info hi;
     ASSERT_INT_EQ(lo_ocp_hess_info_get(o, &hi), 0);
-    fprintf(stderr, "   %s, %s: %d colours, %d point entries, node %d, coupling %d\n",
+    fprintf(stderr, "   %s, %s: %d colours, %d point entries, node %d, coupling %d, node 0's "
+                    "rows add %d\n",
             scheme ? "midpoint" : "backward Euler", structural ? "structural" : "probed",
-            hi.colours, hi.point_nnz, hi.node_nnz, hi.coupling_nnz);
-    int m = lo_ocp_ncon(o);
+            hi.colours, hi.point_nnz, hi.node_nnz, hi.coupling_nnz, hi.initial_nnz);
+    int m = lo_ocp_ncon(o), n0 = lo_ocp_initial_rows(o, NULL);
+    ASSERT_INT_EQ(m, (NN - 1) * LO_NX + 2 * LO_NMUS);
     double *lam = malloc(sizeof(double) * m), *zero = calloc((size_t)m, sizeof(double));
+    double *lam0 = calloc((size_t)m, sizeof(double)); /* node 0's rows only */
     for (int r = 0; r < m; r++)
         lam[r] = urand(-1, 1);
+    for (int r = m - n0; r < m; r++)
+        lam0[r] = lam[r];
     const double heights[2] = {0.05, -0.01};
     for (int hcase = 0; hcase < 2; hcase++) {
         random_z(heights[hcase], z);
@@ -249,6 +263,10 @@ static void run_scheme(enum lo_ocp_scheme scheme, int structural)
         int nnz_off = lo_ocp_hess_nnz(o);
         snprintf(what, sizeof what, "dynamics, %s", where);
         check(o, z, 0.0, lam, what);
+        /* node 0's muscle rows alone: their block must be there (a nonzero Hessian) and right */
+        snprintf(what, sizeof what, "node 0's rows alone, %s", where);
+        check(o, z, 0.0, lam0, what);
+        EXPECT_TRUE(g_fd_largest > 1e-3);
         /* each objective term alone */
         for (int t = 0; t < 5; t++) {
             double wt[5];
@@ -285,7 +303,7 @@ static void run_scheme(enum lo_ocp_scheme scheme, int structural)
     clock_gettime(CLOCK_THREAD_CPUTIME_ID, &b);
     double us = 1e6 * ((b.tv_sec - a.tv_sec) + 1e-9 * (b.tv_nsec - a.tv_nsec)) / 20 / (NN - 1);
     fprintf(stderr, "   Hessian: %.0f us CPU per interval (forward differences)\n", us);
-    free(hv), free(lam), free(zero), free(z), free(zp), free(tmp);
+    free(hv), free(lam), free(lam0), free(zero), free(z), free(zp), free(tmp);
     lo_ocp_destroy(o);
 }
 
@@ -313,7 +331,7 @@ static void test_gauss_newton(void)
     double *zp = malloc(sizeof(double) * NZ), *z = malloc(sizeof(double) * NZ);
     random_z(0.03, zp);
     lo_ocp *o = NULL;
-    build(LO_SCHEME_BACKWARD_EULER, zp, &o);
+    build(LO_SCHEME_BACKWARD_EULER, zp, 0, &o);
     ASSERT_TRUE(o != NULL);
     lo_error err;
     ASSERT_INT_EQ(lo_ocp_set_node_cost_residuals(o, 2, 2, lo_knee_acl_residuals, &err), 0);
