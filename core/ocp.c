@@ -13,6 +13,10 @@
  * The local pattern (union of the contributing DAE patterns, each entry once, column-sorted) and
  * a map from every DAE Jacobian entry to its one or two local positions are built once at create;
  * an evaluation is then one DAE call per interval and a scatter-add, with no allocation.
+ * Node 0's rows (lo_ocp_set_initial_rows; ocp.h, "Node 0") are one more block of the same kind:
+ * the point (x_0, (x_1 - x_0)/h_1, u_0) is interval 1's map with c_x = 0, so the same builder
+ * (build_block) with c_x = 0 and only the declared rows gives df/dx_0 = Jx - Jxdot/h_1,
+ * df/dx_1 = Jxdot/h_1, df/du_0 = Ju; its rows follow every interval's, (n - 1) nf + k.
  *
  * Objective gradients go the same way: each integrand is differentiated w.r.t. the collocation
  * point (x_c, xdot_c, u_c) and the result is spread to nodes i-1 and i with the same weights.

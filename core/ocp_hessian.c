@@ -59,6 +59,16 @@
  * entry of H_p scatters to at most four NLP positions with coefficients c0 (1/h)^k, k = 0..2,
  * precomputed at setup; an evaluation is then per interval (colours + 1) DAE evaluations, the
  * recovery and the scatter, with no allocation.
+ *
+ * Node 0's rows (ocp.h, "Node 0") are one more point, p_0 = (x_0, (x_1 - x_0)/h_1, u_0): the
+ * interval map with c_x = 0 on interval 1 (combos_of and point_terms take c_x, so the chain rule
+ * is the intervals' own). Its H_p is the same finite difference (interval_fd) with the
+ * multipliers of node 0's rows only and no objective term; of it only the entries in the
+ * structural product of the declared rows are scattered (the multibody rows' entries are exactly
+ * zero there). They land in D_0, D_1 and O_1 where those have the entry; the rest (backward
+ * Euler: the (lce_1, q_0) transposes of the intervals' (q_i, lce_{i-1}), 16 entries for the
+ * skier in test_ocp_hessian's probed pattern; midpoint: none) are appended after the regular
+ * blocks, so the intervals' pattern is unchanged.
  */
 #include <math.h>
 #include <stdlib.h>

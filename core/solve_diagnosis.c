@@ -4,8 +4,9 @@
  *
  * What it writes, worst first: the outcome and what to try (iteration or time limit, infeasible,
  * diverging, out of memory naming the grid size and the address-space limit, a fatal evaluation
- * error); the DAE equations with the largest residual (name, value, node time; the residuals are
- * in the scaled units of the constraint rows, ocp.h "Scaling"); variables sitting at a bound on a
+ * error); the DAE equations with the largest residual (name, value, node time, node 0's rows
+ * among them; the residuals are in the scaled units of the constraint rows, ocp.h "Scaling");
+ * variables sitting at a bound on a
  * large part of the grid (a saturated muscle: u = 1, or an activation at its bound; a variable at
  * the 0 of a [0, hi] range is "off" and not reported); the number of evaluation errors.
  */

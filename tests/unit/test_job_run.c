@@ -344,6 +344,78 @@ static void warm_start_from_another_model_is_detected(void)
     json_decref(ra);
 }
 
+/* Runs a track job on 8 nodes of [-0.1, 0.06] s, max_iter 0, solver.warm_start 1, from warm. */
+static json_t *run_warm(json_t *warm)
+{
+    json_t *d = json_pack("{s:s,s:{s:{s:i,s:f,s:f},s:{s:i,s:i},s:{s:O}}}", "process", "track",
+                          "inputs", "grid", "nodes", 8, "t0", -0.1, "t1", 0.06, "solver",
+                          "max_iter", 0, "warm_start", 1, "warm_start", "result", warm);
+    json_t *r = run_doc(d, "run_warm");
+    json_decref(d);
+    return r;
+}
+
+static int warm_multipliers_used(const json_t *r)
+{
+    return json_is_true(json_object_get(json_object_get(r, "solver"), "warm_multipliers"));
+}
+
+/* The multipliers of node 0's rows (core/ocp.h, "Node 0") are the last ones of lambda, and a
+ * result names them (multipliers.initial_rows: the 32 muscle rows). A start with the same
+ * layout hands its multipliers over; one stored before that layout (no initial_rows, lambda
+ * 32 shorter), or one whose initial_rows differ, is not handed them: the stage starts its duals
+ * cold and a warning with field multipliers.initial_rows says why. */
+static void warm_multipliers_need_the_same_rows(void)
+{
+    json_t *ra = run_track(8, 0.06, NULL, NULL);
+    ASSERT_TRUE(ra != NULL);
+    json_t *m = json_object_get(ra, "multipliers");
+    ASSERT_TRUE(m != NULL);
+    json_t *ir = json_object_get(m, "initial_rows");
+    long ncon = (long)json_integer_value(json_object_get(m, "ncon"));
+    fprintf(stderr, "multipliers: ncon %ld, %zu node-0 rows, the first %lld, lambda %zu\n", ncon,
+            json_array_size(ir), json_integer_value(json_array_get(ir, 0)),
+            json_array_size(json_object_get(m, "lambda")));
+    EXPECT_INT_EQ((int)json_array_size(ir), 32);
+    EXPECT_INT_EQ((int)ncon, 7 * 82 + 32);
+    EXPECT_INT_EQ((int)json_integer_value(json_array_get(ir, 0)), 50); /* activation/iliopsoas_r */
+
+    json_t *same = run_warm(ra);
+    ASSERT_TRUE(same != NULL);
+    print_warnings("same layout", json_object_get(same, "warnings"));
+    EXPECT_TRUE(json_object_get(same, "warnings") == NULL);
+    EXPECT_TRUE(warm_multipliers_used(same));
+
+    /* a result as round 6 wrote it: no node-0 rows in lambda, no initial_rows */
+    json_t *old = json_deep_copy(ra);
+    json_t *om = json_object_get(old, "multipliers");
+    json_object_del(om, "initial_rows");
+    json_object_set_new(om, "ncon", json_integer(7 * 82));
+    json_t *lam = json_object_get(om, "lambda");
+    while (json_array_size(lam) > 7 * 82)
+        json_array_remove(lam, json_array_size(lam) - 1);
+    json_t *ro = run_warm(old);
+    ASSERT_TRUE(ro != NULL);
+    json_t *wo = json_object_get(ro, "warnings");
+    print_warnings("a start stored before node 0's rows", wo);
+    EXPECT_TRUE(has_warning(wo, "multipliers.initial_rows", "574 constraint rows with no node-0"));
+    EXPECT_TRUE(!warm_multipliers_used(ro));
+
+    /* the same count, other rows: not handed over either */
+    json_t *other = json_deep_copy(ra);
+    json_array_set_new(json_object_get(json_object_get(other, "multipliers"), "initial_rows"), 0,
+                       json_integer(0));
+    json_t *rx = run_warm(other);
+    ASSERT_TRUE(rx != NULL);
+    json_t *wx = json_object_get(rx, "warnings");
+    print_warnings("other node-0 rows", wx);
+    EXPECT_TRUE(has_warning(wx, "multipliers.initial_rows", "with other node-0 rows"));
+    EXPECT_TRUE(!warm_multipliers_used(rx));
+
+    json_decref(rx), json_decref(other), json_decref(ro), json_decref(old);
+    json_decref(same), json_decref(ra);
+}
+
 /* grid.refine_before_s and grid.refine_after_s move the dense window: a 21-node track job on
  * [-0.1, 0.06] s with the window [-0.05, 0.05] s. The oracle is the grid's definition, not its
  * code: every step that lies inside the window is touchdown_refine (4) times shorter than every
@@ -407,5 +479,6 @@ int main(void)
     TEST_RUN(warm_start_from_another_grid_is_interpolated);
     TEST_RUN(warm_start_from_another_model_is_detected);
     TEST_RUN(refinement_window_is_the_jobs);
+    TEST_RUN(warm_multipliers_need_the_same_rows);
     return TEST_DONE();
 }
