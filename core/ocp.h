@@ -21,9 +21,10 @@
  *
  * Node 0. The intervals' constraints reach x_0 only through interval 1's difference quotient,
  * so a state whose value at node 0 neither a bound nor an initial condition fixes is free there:
- * for the skier the muscles' fibre lengths and activations (a 120-node solve had 123 kN of vasti
- * force at node 0, and through lce_0 the first interval's lcedot and so node 1's muscle forces
- * were nearly free too). lo_ocp_set_initial_rows imposes chosen rows r also at
+ * for the skier the muscles' fibre lengths and activations (the default 60-node baseline had
+ * 60 kN of iliopsoas force at node 0, data/STUDY.md "Node 0's muscle states"; through lce_0 the
+ * first interval's lcedot, and so the first nodes' forces, were nearly free too).
+ * lo_ocp_set_initial_rows imposes chosen rows r also at
  *   p_0 = (x_0, (x_1 - x_0)/h_1, u_0),
  * node 0's own state and control with the first interval's difference quotient: nodes 0 and 1
  * share one xdot, as if interval 1's point moved to its left end (the interval map with weight 0
