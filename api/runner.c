@@ -32,9 +32,10 @@
  * Post-processing per node: states and controls, the rows of core's derived-quantity table
  * (core/derived.h: muscle forces, paper-sign moments per kg, snow forces and knee loads in N and
  * BW, the paper's angles; null where the table says so, e.g. node 0's forces), the data, and the
- * stick figure. Node 0 has no dynamics of its own (the collocation imposes none there; its xdot
- * is interval 1's, and the forces of its state act in no equation), so its joint moments, knee
- * loads and snow forces are null. Verification:
+ * stick figure. Node 0 has no equations of motion of its own (the collocation imposes only the
+ * muscles' activation and contraction rows there, core/ocp.h "Node 0"; its xdot is interval
+ * 1's), so its joint moments, knee loads and snow forces are null; its muscle forces are those
+ * of a consistent muscle state. Verification:
  * lo_model_simulate integrates the optimal excitations from the optimal first state with 4
  * backward-Euler substeps per interval; the largest distance between that trajectory and the
  * collocation one is reported.
@@ -816,8 +817,8 @@ static json_t *stage_document(skier_run *s, const lo_ocp_result *r, const char *
     }
 
     /* verification: forward simulation of the optimal excitations, from node 0 (the optimal
-     * initial state) and from node 1 (the first state the discrete dynamics govern: with
-     * backward Euler the forces at node 0 act in no equation) */
+     * initial state) and from node 1 (the first state the equations of motion govern: with
+     * backward Euler the forces at node 0 act in no multibody row) */
     json_t *ver = verify(s, r, 0);
     if (n > 2) json_object_set_new(ver, "from_node_1", verify(s, r, 1));
 
