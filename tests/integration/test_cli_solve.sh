@@ -105,13 +105,15 @@ print("skier: %s after %d iterations, %.1f s" % (d["status"], sm["iterations"], 
 PY
 
 # --- a converged skier solve (the flight phase before touchdown, 11 nodes): exit 0, and the
-#     forward simulation of its excitations stays on the collocation trajectory
+#     forward simulation of its excitations stays on the collocation trajectory. At IPOPT's
+#     tol, not its acceptable level: the continuation below needs a converged solution (with
+#     the muscles' rows at node 0 an acceptable_tol 0.01 / acceptable_iter 10 stop came at
+#     iteration 73, before the optimum at 95, and its restart then took 16 iterations)
 cat > "$T/flight.job.json" <<'J'
 {"process": "track",
  "inputs": {"grid": {"t0": -0.1, "t1": -0.03, "nodes": 11},
             "acl": {"touchdown_s": -0.09, "window_s": 0.01},
-            "solver": {"max_iter": 600, "acceptable_tol": 0.01, "acceptable_iter": 10,
-                       "max_wall_s": 120}}}
+            "solver": {"max_iter": 600, "max_wall_s": 120}}}
 J
 set +e; "$B" solve "$T/flight.job.json" -o "$T/flight.json" --quiet 2> "$T/flight.err"; rc=$?; set -e
 [ $rc = 0 ] || fail "the flight-phase solve did not converge (exit $rc): $(tail -4 "$T/flight.err")"
@@ -141,7 +143,9 @@ python3 - "$T/flight.json" "$T/flight2.json" <<'PY'
 import json, sys
 a = json.load(open(sys.argv[1])); b = json.load(open(sys.argv[2]))
 m = a["multipliers"]
-assert m["rows"] == "physical" and m["nvar"] == 11 * 98 and m["ncon"] == 10 * 82, m["nvar"]
+# the intervals' 82 rows each, then the muscles' 32 rows at node 0 (core/ocp.h, "Node 0")
+assert m["initial_rows"] == list(range(50, 82)), m.get("initial_rows")
+assert m["rows"] == "physical" and m["nvar"] == 11 * 98 and m["ncon"] == 10 * 82 + 32, (m["nvar"], m["ncon"])
 assert len(m["lambda"]) == m["ncon"] and len(m["z_L"]) == len(m["z_U"]) == m["nvar"]
 assert a["solver"]["warm_multipliers"] is False and b["solver"]["warm_multipliers"] is True
 ia, ib = a["solver"]["iterations"], b["solver"]["iterations"]
