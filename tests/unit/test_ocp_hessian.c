@@ -8,7 +8,8 @@
  * differences, with the pattern probed at another trajectory and with the structural product.
  * The full symmetric matrix is compared, so an entry outside the pattern (assembled as 0 where
  * the differences are not) fails like a wrong entry. Prints the worst entry of every check and
- * the Hessian's cost per interval.
+ * the Hessian's cost per interval. With the muscles' 32 rows at node 0 (ocp.h, "Node 0") in the
+ * schemes' checks: their Hessian block alone, and their Jacobian rows against differences.
  */
 #include <math.h>
 #include <stdlib.h>
@@ -420,6 +421,62 @@ static void test_gauss_newton(void)
     lo_ocp_destroy(o);
 }
 
+/* The constraint Jacobian's node-0 rows on the skier (the muscles' 32 rows at (x_0,
+ * (x_1 - x_0)/h_1, u_0)) against central differences of the constraints over the columns of
+ * nodes 0 and 1 (the only ones they depend on), skis in the snow, both schemes; every nonzero
+ * difference must be in the pattern. Prints the worst entry. */
+static void test_initial_rows_jacobian(void)
+{
+    for (int scheme = 0; scheme < 2; scheme++) {
+        double *z = malloc(sizeof(double) * NZ);
+        random_z(-0.01, z);
+        lo_ocp *o = NULL;
+        build((enum lo_ocp_scheme)scheme, NULL, 1, &o);
+        ASSERT_TRUE(o != NULL);
+        int m = lo_ocp_ncon(o), n0 = lo_ocp_initial_rows(o, NULL), r0 = m - n0;
+        int jn = lo_ocp_jac_nnz(o);
+        int *jr = malloc(sizeof(int) * jn), *jc = malloc(sizeof(int) * jn);
+        double *jv = malloc(sizeof(double) * jn), *gp = malloc(sizeof(double) * m);
+        double *gm = malloc(sizeof(double) * m);
+        double *J = calloc((size_t)n0 * 2 * NV, sizeof(double));
+        unsigned char *in = calloc((size_t)n0 * 2 * NV, 1);
+        lo_ocp_jac_structure(o, jr, jc);
+        ASSERT_INT_EQ(lo_ocp_eval_jacobian(o, z, jv), 0);
+        for (int e = 0; e < jn; e++) {
+            if (jr[e] < r0) continue;
+            ASSERT_TRUE(jc[e] < 2 * NV);
+            J[(size_t)(jr[e] - r0) * 2 * NV + jc[e]] = jv[e];
+            in[(size_t)(jr[e] - r0) * 2 * NV + jc[e]] = 1;
+        }
+        double worst = 0;
+        int wr = 0, wc = 0, outside = 0;
+        for (int c = 0; c < 2 * NV; c++) {
+            double z0 = z[c], d = 1e-6 * (1 + fabs(z0));
+            z[c] = z0 + d;
+            ASSERT_INT_EQ(lo_ocp_eval_constraints(o, z, gp), 0);
+            z[c] = z0 - d;
+            ASSERT_INT_EQ(lo_ocp_eval_constraints(o, z, gm), 0);
+            z[c] = z0;
+            for (int k = 0; k < n0; k++) {
+                double fd = (gp[r0 + k] - gm[r0 + k]) / (2 * d), an = J[(size_t)k * 2 * NV + c];
+                if (!in[(size_t)k * 2 * NV + c] && fabs(fd) > 1e-9) outside++;
+                double r = fabs(an - fd) / (1e-5 * (1 + fabs(fd)));
+                if (r > worst) worst = r, wr = k, wc = c;
+            }
+        }
+        char rn[LO_OCP_NAME_MAX], vn[LO_OCP_NAME_MAX];
+        lo_ocp_row_name(o, r0 + wr, rn, sizeof rn);
+        lo_ocp_var_name(o, wc % NV, vn, sizeof vn);
+        fprintf(stderr, "   %s: node 0's %d rows, worst |J - FD|/tol %.3g at (%s@0, %s@%d), %d "
+                        "nonzero differences outside the pattern\n",
+                scheme ? "midpoint" : "backward Euler", n0, worst, rn, vn, wc / NV, outside);
+        EXPECT_TRUE(worst < 1.0);
+        EXPECT_INT_EQ(outside, 0);
+        free(z), free(jr), free(jc), free(jv), free(gp), free(gm), free(J), free(in);
+        lo_ocp_destroy(o);
+    }
+}
+
 /* Bad input: a node-cost declaration names its problem. */
 static void test_errors(void)
 {
@@ -454,6 +511,7 @@ int main(void)
     TEST_RUN(test_midpoint_probed);
     TEST_RUN(test_euler_structural);
     TEST_RUN(test_gauss_newton);
+    TEST_RUN(test_initial_rows_jacobian);
     TEST_RUN(test_errors);
     lo_model_destroy(g_model);
     return TEST_DONE();
