@@ -65,10 +65,11 @@
  * is the intervals' own). Its H_p is the same finite difference (interval_fd) with the
  * multipliers of node 0's rows only and no objective term; of it only the entries in the
  * structural product of the declared rows are scattered (the multibody rows' entries are exactly
- * zero there). They land in D_0, D_1 and O_1 where those have the entry; the rest (backward
- * Euler: the (lce_1, q_0) transposes of the intervals' (q_i, lce_{i-1}), 16 entries for the
- * skier in test_ocp_hessian's probed pattern; midpoint: none) are appended after the regular
- * blocks, so the intervals' pattern is unchanged.
+ * zero there). They land in D_0, D_1 and O_1 where those have the entry; the rest are appended
+ * after the regular blocks, so the intervals' pattern is unchanged. For the skier with backward
+ * Euler these are the (lce_1, a_0) entries of the contraction rows' d2/dlcedot da (an interval's
+ * O block has the transposed (a_i, lce_{i-1})): 16 with a probed pattern, 54 with the
+ * structural product (which adds (lce_1, q_0)); with the midpoint rule none.
  */
 #include <math.h>
 #include <stdlib.h>
@@ -399,8 +400,8 @@ static int probe(lo_ocp *o, struct ocp_hess *h, const double *z, unsigned char *
  * pattern S restricted to their structural product vars(r) x vars(r), so the multibody rows'
  * entries, zero there, are not scattered), mapped by the interval map with weight 0 on node 1
  * (x_0, (x_1 - x_0)/h_1, u_0) to D_0, D_1 and O_1, found in the regular blocks' numbering Dm, Om
- * where they are and appended as extra entries where not (e.g. (lce_1, q_0) from the
- * contraction rows' d2/dlcedot dq: an interval's O block has (q_i, lce_{i-1}), its transpose).
+ * where they are and appended as extra entries where not (e.g. (lce_1, a_0) from the
+ * contraction rows' d2/dlcedot da: an interval's O block has (a_i, lce_{i-1}), its transpose).
  * rowvars, nrv: every DAE row's p variables. 0 or LO_ENOMEM. */
 static int initial_block(lo_ocp *o, struct ocp_hess *h, const int *pidx, const unsigned char *S,
                          const int *rowvars, const int *nrv, const int *Dm, const int *Om)
