@@ -505,11 +505,12 @@ static void read_multipliers(const json_t *res, lo_result_traj *out)
     }
     out->ncon = (int)ncon;
     out->nvar = (int)nvar;
-    /* "initial_rows" (node 0's rows) since round 7; absent: an older layout, -1 */
-    const json_t *ir = json_object_get(m, "initial_rows");
+    /* "initial_envelope_rows" (node 0's envelope rows, core/ocp.h) since round 7; absent: an
+     * older layout (round 6's, or the first form's "initial_rows" equations at node 0), -1 */
+    const json_t *ir = json_object_get(m, "initial_envelope_rows");
     out->n_initial_rows = -1;
     if (json_is_array(ir) && json_array_size(ir) <= LO_RESULT_MAX_INITIAL_ROWS &&
-        json_array_size(ir) <= (size_t)ncon) {
+        2 * json_array_size(ir) <= (size_t)ncon) {
         out->n_initial_rows = (int)json_array_size(ir);
         for (size_t k = 0; k < json_array_size(ir); k++) {
             const json_t *v = json_array_get(ir, k);

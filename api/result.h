@@ -99,9 +99,10 @@ typedef struct lo_result_traj {
     int ncon, nvar;
     char rows[16], scheme[24];
     double *lambda, *zl, *zu;
-    /* the DAE rows imposed at node 0 too (core/ocp.h, "Node 0"), whose multipliers are the last
-     * n_initial_rows of lambda; -1 when the result does not say (written before that layout:
-     * its lambda has no node-0 rows and must not be handed to a problem that has them) */
+    /* the DAE rows with node 0's envelope (core/ocp.h, "Node 0"), whose multipliers are the last
+     * 2 n_initial_rows of lambda (lower points, then upper); -1 when the result does not say
+     * (multipliers.initial_envelope_rows absent: written before that layout, its lambda must not
+     * be handed to a problem that has them) */
     int n_initial_rows;
     int initial_rows[LO_RESULT_MAX_INITIAL_ROWS];
 } lo_result_traj;

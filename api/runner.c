@@ -32,10 +32,12 @@
  * Post-processing per node: states and controls, the rows of core's derived-quantity table
  * (core/derived.h: muscle forces, paper-sign moments per kg, snow forces and knee loads in N and
  * BW, the paper's angles; null where the table says so, e.g. node 0's forces), the data, and the
- * stick figure. Node 0 has no equations of motion of its own (the collocation imposes only the
- * muscles' activation and contraction rows there, core/ocp.h "Node 0"; its xdot is interval
- * 1's), so its joint moments, knee loads and snow forces are null; its muscle forces are those
- * of a consistent muscle state. Verification:
+ * stick figure. Node 0 has no equations of its own (the collocation imposes only the envelope
+ * of the muscles' contraction rows there, core/ocp.h "Node 0": some fibre velocity in
+ * [-vmax, vmax] solves each; its xdot is interval 1's), so its joint moments, knee loads and
+ * snow forces are null; its muscle forces lie within the force-velocity envelope. Its
+ * excitations u_0 enter no equation with backward Euler (lo_ocp_controls_at_node0): they are
+ * reported as solved but mean nothing. Verification:
  * lo_model_simulate integrates the optimal excitations from the optimal first state with 4
  * backward-Euler substeps per interval; the largest distance between that trajectory and the
  * collocation one is reported.
@@ -349,8 +351,9 @@ warn_start(json_t *warnings, const char *pointer, const char *field, const char 
         warnings, json_pack("{s:s,s:s,s:s}", "pointer", pointer, "field", field, "message", msg));
 }
 
-/* Whether the stored multipliers have this problem's constraint layout: the same node-0 rows
- * (core/ocp.h, "Node 0") in the same order after the intervals' rows. */
+/* Whether the stored multipliers have this problem's constraint layout: the same node-0
+ * envelope rows (core/ocp.h, "Node 0": lower points, then upper ones) in the same order after
+ * the intervals' rows. */
 static int same_initial_rows(const skier_run *s, const lo_result_traj *w)
 {
     const int *rows = NULL;
@@ -363,8 +366,10 @@ static int same_initial_rows(const skier_run *s, const lo_result_traj *w)
 
 /* Takes the warm start's multipliers when the start is a solution of this job's problem: the
  * same node times and scheme, the same NLP sizes and the same constraint-row units and layout.
- * A start stored before node 0's rows existed has other rows: its multipliers are not used
- * (the stage starts its duals cold from the start's primal solution) and a warning says so. */
+ * A start stored before node 0's envelope (no multipliers.initial_envelope_rows: round 6, or
+ * the first form's equations at node 0, multipliers.initial_rows) has other rows: its
+ * multipliers are not used (the stage starts its duals cold from the start's primal solution)
+ * and a warning says so. */
 static void take_multipliers(skier_run *s, lo_result_traj *w, const char *pointer,
                              json_t *warnings)
 {
@@ -373,11 +378,12 @@ static void take_multipliers(skier_run *s, lo_result_traj *w, const char *pointe
         strcmp(w->scheme, scheme_name(s->job)))
         return;
     if (w->ncon != lo_ocp_ncon(s->ocp) || !same_initial_rows(s, w)) {
-        warn_start(warnings, pointer, "multipliers.initial_rows",
-                   "the start's multipliers are for %d constraint rows with %s node-0 rows, this "
-                   "problem has %d with %d (the muscles' rows at node 0, core/ocp.h): they are "
-                   "not used, the first stage starts from the start's states and controls with "
-                   "cold multipliers; solve the start again to continue it exactly",
+        warn_start(warnings, pointer, "multipliers.initial_envelope_rows",
+                   "the start's multipliers are for %d constraint rows with %s node-0 envelope "
+                   "rows, this problem has %d with %d (the contraction rows' envelope at node 0, "
+                   "core/ocp.h): they are not used, the first stage starts from the start's "
+                   "states and controls with cold multipliers; solve the start again to continue "
+                   "it exactly",
                    w->ncon, w->n_initial_rows < 0 ? "no" : "other", lo_ocp_ncon(s->ocp),
                    lo_ocp_initial_rows(s->ocp, NULL));
         return;
@@ -524,11 +530,13 @@ static int setup_skier(skier_run *s, const lo_job *job, lo_error *err)
         lo_error_map_pointer(err, grid_pointers);
         return rc;
     }
-    /* the muscles' rows at node 0 too (core/ocp.h, "Node 0"): without them node 0's fibre
-     * lengths and activations are free, and so node 0's (and through lcedot node 1's) muscle
-     * forces */
-    int rows0[LO_NX], n0 = lo_ocp_model_initial_rows(rows0, LO_NX);
-    if ((rc = lo_ocp_set_initial_rows(s->ocp, n0, rows0, err))) return rc;
+    /* node 0's envelope of the contraction rows (core/ocp.h, "Node 0"): without it node 0's
+     * fibre lengths are free, and so node 0's muscle forces (60 kN, data/STUDY.md) */
+    int rows0[LO_NX];
+    double xlo[LO_NX], xhi[LO_NX];
+    int n0 = lo_ocp_model_initial_envelope(s->model, rows0, xlo, xhi, LO_NX);
+    if (n0 < 0) return lo_error_set(err, LO_EINTERNAL, "", "the model has no muscle parameters");
+    if ((rc = lo_ocp_set_initial_rows(s->ocp, n0, rows0, xlo, xhi, err))) return rc;
     /* bounds */
     for (int j = 0; j < LO_NU && !rc; j++)
         rc = lo_ocp_set_bounds(s->ocp, -1, LO_NX + j, 0, 1, err);
@@ -885,7 +893,7 @@ static json_t *stage_document(skier_run *s, const lo_ocp_result *r, const char *
                             json_pack("{s:s,s:s,s:i,s:i,s:o,s:o,s:o,s:o}", "rows",
                                       job->solver.constraint_scaling, "scheme",
                                       scheme_name(job), "nvar", nvar, "ncon", ncon,
-                                      "initial_rows", ir, "lambda", jarray(r->lambda, ncon, 1),
+                                      "initial_envelope_rows", ir, "lambda", jarray(r->lambda, ncon, 1),
                                       "z_L", jarray(r->zl, nvar, 1), "z_U",
                                       jarray(r->zu, nvar, 1)));
     }

@@ -617,12 +617,11 @@ int lo_ocp_solve(lo_ocp *ocp, const lo_solver_options *o, const lo_ocp_guess *gu
     c.cancel = cancel;
     c.max_wall_s = o->max_wall_s;
 
-    double *gl = calloc((size_t)m + 1, sizeof(double)), *gu = calloc((size_t)m + 1, sizeof(double));
-    IpoptProblem p = NULL;
-    if (gl && gu)
-        p = CreateIpoptProblem(nvar, (Number *)lo_ocp_lower(ocp), (Number *)lo_ocp_upper(ocp), m,
-                               gl, gu, nnz, c.hnnz, 0, cb_f, cb_g, cb_grad_f, cb_jac_g, cb_h);
-    free(gl), free(gu);
+    /* the constraint bounds: 0 on the intervals' rows, node 0's envelope rows one-sided (ocp.h) */
+    IpoptProblem p = CreateIpoptProblem(
+        nvar, (Number *)lo_ocp_lower(ocp), (Number *)lo_ocp_upper(ocp), m,
+        (Number *)lo_ocp_con_lower(ocp), (Number *)lo_ocp_con_upper(ocp), nnz, c.hnnz, 0, cb_f,
+        cb_g, cb_grad_f, cb_jac_g, cb_h);
     if (!p) {
         solve_free(z, g, &c);
         lo_ocp_result_cleanup(res);

@@ -133,7 +133,7 @@ typedef struct lo_ocp_result {
     int n, nx, nu, nf;    /* grid nodes and DAE sizes */
     double *t;            /* [n] node times [s] */
     double *x, *u, *xdot; /* [n * nx], [n * nu], [n * nx]: final iterate (see lo_ocp_xdot) */
-    double *lambda;       /* [(n - 1) nf] constraint multipliers */
+    double *lambda;       /* [ncon] constraint multipliers (lo_ocp_ncon) */
     double *zl, *zu;      /* [n (nx + nu)] bound multipliers (for a warm start) */
     int nterms;
     char term_name[LO_OCP_MAX_TERMS][LO_OCP_TERM_NAME_MAX];

@@ -66,9 +66,8 @@ enum lo_muscle {
 enum lo_side { LO_RIGHT = 0, LO_LEFT = 1 };
 
 /* The kind of equation a residual row is (model.h's row order): kinematics qdot - dq/dt,
- * multibody equations of motion, activation dynamics, contraction dynamics. The last two are
- * first order in the muscle's own states (a, lce): the rows the collocation also imposes at
- * node 0 (ocp.h, "Node 0"; lo_ocp_model_initial_rows). */
+ * multibody equations of motion, activation dynamics, contraction dynamics. The contraction
+ * rows get node 0's envelope (ocp.h, "Node 0"; lo_ocp_model_initial_envelope). */
 enum lo_row_kind {
     LO_ROW_KINEMATICS = 0,
     LO_ROW_MULTIBODY = 1,

@@ -13,10 +13,13 @@
  * The local pattern (union of the contributing DAE patterns, each entry once, column-sorted) and
  * a map from every DAE Jacobian entry to its one or two local positions are built once at create;
  * an evaluation is then one DAE call per interval and a scatter-add, with no allocation.
- * Node 0's rows (lo_ocp_set_initial_rows; ocp.h, "Node 0") are one more block of the same kind:
- * the point (x_0, (x_1 - x_0)/h_1, u_0) is interval 1's map with c_x = 0, so the same builder
- * (build_block) with c_x = 0 and only the declared rows gives df/dx_0 = Jx - Jxdot/h_1,
- * df/dx_1 = Jxdot/h_1, df/du_0 = Ju; its rows follow every interval's, (n - 1) nf + k.
+ * Node 0's envelope rows (lo_ocp_set_initial_rows; ocp.h, "Node 0") are one more block built
+ * the same way: the points (x_0, xdot_lo, u_0) and (x_0, xdot_hi, u_0) have a constant xdot, so
+ * the builder (build_block) with c_x = 0, no xdot columns and only the declared rows gives
+ * df/dx_0 = Jx, df/du_0 = Ju and nothing on node 1 (no 1/h); both points share that pattern,
+ * rows (n - 1) nf + k (the lower point) and (n - 1) nf + n0 + k (the upper one), after every
+ * interval's. Their bounds, [0, inf) and (-inf, 0], are the only constraint bounds that are
+ * not 0 (lo_ocp_con_lower/upper).
  *
  * Objective gradients go the same way: each integrand is differentiated w.r.t. the collocation
  * point (x_c, xdot_c, u_c) and the result is spread to nodes i-1 and i with the same weights.
@@ -88,8 +91,9 @@ static void jblock_free(ocp_jblock *b)
 
 /* The block of the DAE rows r with sel[r] >= 0 (local row sel[r]; sel NULL: every row, local
  * row r) at a point with weight cx on the right node: x_c = cx x_i + (1 - cx) x_{i-1}, u_c the
- * same, xdot_c = (x_i - x_{i-1})/h_i. A weight of 0 or 1 puts x and u on one node only. */
-static int build_block(lo_ocp *o, double cx, const int *sel, ocp_jblock *b)
+ * same, xdot_c = (x_i - x_{i-1})/h_i (with_xdot), or a constant xdot (!with_xdot: no xdot
+ * columns). A weight of 0 or 1 puts x and u on one node only. */
+static int build_block(lo_ocp *o, double cx, int with_xdot, const int *sel, ocp_jblock *b)
 {
     const lo_sparse_pattern *jx = o->dae.jx, *jxd = o->dae.jxdot, *ju = o->dae.ju;
     int cur = cx > 0, prev = cx < 1;
@@ -104,7 +108,7 @@ static int build_block(lo_ocp *o, double cx, const int *sel, ocp_jblock *b)
         if (prev) p[np++] = (pair){LROW(jx->row[k]), jx->col[k]};
     }
     for (int k = 0; k < jxd->nnz; k++) {
-        if (LROW(jxd->row[k]) < 0) continue;
+        if (!with_xdot || LROW(jxd->row[k]) < 0) continue;
         p[np++] = (pair){LROW(jxd->row[k]), o->nv + jxd->col[k]};
         p[np++] = (pair){LROW(jxd->row[k]), jxd->col[k]};
     }
@@ -145,7 +149,7 @@ static int build_block(lo_ocp *o, double cx, const int *sel, ocp_jblock *b)
         b->mx_prev[k] = r >= 0 && prev ? blk_find(b, r, jx->col[k]) : -1;
     }
     for (int k = 0; k < jxd->nnz; k++) {
-        int r = LROW(jxd->row[k]);
+        int r = with_xdot ? LROW(jxd->row[k]) : -1;
         b->mxd_cur[k] = r >= 0 ? blk_find(b, r, o->nv + jxd->col[k]) : -1;
         b->mxd_prev[k] = r >= 0 ? blk_find(b, r, jxd->col[k]) : -1;
     }
@@ -210,6 +214,10 @@ int lo_ocp_create(const lo_dae *dae, int n, const double *t, enum lo_ocp_scheme 
     o->jxv = calloc((size_t)dae->jx->nnz + 1, sizeof(double));
     o->jxdv = calloc((size_t)dae->jxdot->nnz + 1, sizeof(double));
     o->juv = calloc((size_t)dae->ju->nnz + 1, sizeof(double));
+    /* constraint bounds: 0 on every interval row; room for node 0's 2 nf envelope rows */
+    o->gl = calloc((size_t)(n + 1) * o->nf, sizeof(double));
+    o->gu = calloc((size_t)(n + 1) * o->nf, sizeof(double));
+    o->xd0 = calloc(2 * (size_t)o->nx, sizeof(double));
     o->row_nom = malloc((size_t)o->nf * sizeof(double));
     o->row_inv = malloc((size_t)o->nf * sizeof(double));
     o->lam_s = calloc((size_t)o->nf, sizeof(double));
@@ -238,8 +246,9 @@ int lo_ocp_create(const lo_dae *dae, int n, const double *t, enum lo_ocp_scheme 
                                 "%g, it must be positive and finite", v, o->var_nom[v]);
         }
     if (!o->t || !o->h || !o->lo || !o->hi || !o->pc || !o->gpc || !o->xdc || !o->gxdc || !o->cgx ||
-        !o->cgxd || !o->cgu || !o->fbuf || !o->jxv || !o->jxdv || !o->juv ||
-        build_block(o, o->cx, NULL, &o->blk)) {
+        !o->cgxd || !o->cgu || !o->fbuf || !o->jxv || !o->jxdv || !o->juv || !o->gl || !o->gu ||
+        !o->xd0 ||
+        build_block(o, o->cx, 1, NULL, &o->blk)) {
         lo_ocp_destroy(o);
         return lo_error_set(err, LO_ENOMEM, "", "out of memory for the collocation problem");
     }
@@ -273,6 +282,9 @@ void lo_ocp_destroy(lo_ocp *o)
     jblock_free(&o->blk);
     jblock_free(&o->blk0);
     free(o->rows0);
+    free(o->xd0);
+    free(o->gl);
+    free(o->gu);
     free(o->pc);
     free(o->gpc);
     free(o->xdc);
@@ -313,14 +325,25 @@ int lo_ocp_nvar(const lo_ocp *o)
 }
 int lo_ocp_ncon(const lo_ocp *o)
 {
-    return (o->n - 1) * o->nf + o->n0;
+    return (o->n - 1) * o->nf + 2 * o->n0;
 }
 
-int lo_ocp_set_initial_rows(lo_ocp *o, int nrows, const int *rows, lo_error *err)
+int lo_ocp_set_initial_rows(lo_ocp *o, int nrows, const int *rows, const double *xdot_lo,
+                            const double *xdot_hi, lo_error *err)
 {
-    if (nrows < 0 || nrows > o->nf || (nrows > 0 && !rows))
-        return lo_error_set(err, LO_EINVAL, "", "node 0 takes 0..%d DAE rows, not %d", o->nf,
+    if (nrows < 0 || nrows > o->nf || (nrows > 0 && (!rows || !xdot_lo || !xdot_hi)))
+        return lo_error_set(err, LO_EINVAL, "",
+                            "node 0 takes 0..%d DAE rows with both xdot vectors, not %d", o->nf,
                             nrows);
+    for (int v = 0; v < o->nx && nrows > 0; v++)
+        if (!isfinite(xdot_lo[v]) || !isfinite(xdot_hi[v]) || xdot_lo[v] > xdot_hi[v]) {
+            char name[LO_OCP_NAME_MAX] = "";
+            lo_ocp_var_name(o, v, name, sizeof name);
+            return lo_error_set(err, LO_EINVAL, "",
+                                "node 0's envelope needs finite xdot_lo <= xdot_hi, state %d (%s) "
+                                "has [%g, %g]",
+                                v, name, xdot_lo[v], xdot_hi[v]);
+        }
     int *sel = malloc(((size_t)o->nf + 1) * sizeof(int));
     int *copy = malloc(((size_t)nrows + 1) * sizeof(int));
     if (!sel || !copy) {
@@ -347,8 +370,18 @@ int lo_ocp_set_initial_rows(lo_ocp *o, int nrows, const int *rows, lo_error *err
     free(o->rows0);
     o->rows0 = copy;
     o->n0 = nrows;
-    /* node 0's point is interval 1's map with weight 0 on node 1 */
-    int rc = nrows ? build_block(o, 0.0, sel, &o->blk0) : 0;
+    if (nrows) {
+        memcpy(o->xd0, xdot_lo, (size_t)o->nx * sizeof(double));
+        memcpy(o->xd0 + o->nx, xdot_hi, (size_t)o->nx * sizeof(double));
+    }
+    /* bounds: the lower point's rows f >= 0, the upper point's f <= 0 (row scaling is positive) */
+    size_t ni = (size_t)(o->n - 1) * o->nf;
+    for (int k = 0; k < nrows; k++) {
+        o->gl[ni + k] = 0.0, o->gu[ni + k] = INFINITY;
+        o->gl[ni + nrows + k] = -INFINITY, o->gu[ni + nrows + k] = 0.0;
+    }
+    /* node 0's points: x and u on node 0 only (weight 0 on node 1), xdot constant */
+    int rc = nrows ? build_block(o, 0.0, 0, sel, &o->blk0) : 0;
     if (!nrows) jblock_free(&o->blk0);
     free(sel);
     if (rc) {
@@ -362,6 +395,15 @@ int lo_ocp_set_initial_rows(lo_ocp *o, int nrows, const int *rows, lo_error *err
     return 0;
 }
 
+const double *lo_ocp_con_lower(const lo_ocp *o)
+{
+    return o->gl;
+}
+const double *lo_ocp_con_upper(const lo_ocp *o)
+{
+    return o->gu;
+}
+
 int lo_ocp_initial_rows(const lo_ocp *o, const int **rows)
 {
     if (rows) *rows = o->rows0;
@@ -371,8 +413,8 @@ int lo_ocp_initial_rows(const lo_ocp *o, const int **rows)
 int lo_ocp_row_dae(const lo_ocp *o, int row)
 {
     int ni = (o->n - 1) * o->nf;
-    if (row < 0 || row >= ni + o->n0) return -1;
-    return row < ni ? row % o->nf : o->rows0[row - ni];
+    if (row < 0 || row >= ni + 2 * o->n0) return -1;
+    return row < ni ? row % o->nf : o->rows0[(row - ni) % o->n0];
 }
 
 int lo_ocp_controls_at_node0(const lo_ocp *o)
@@ -629,13 +671,10 @@ double lo_ocp_colloc_point(lo_ocp *o, const double *z, int i)
     return o->scheme == LO_SCHEME_MIDPOINT ? 0.5 * (o->t[i - 1] + o->t[i]) : o->t[i];
 }
 
-double lo_ocp_initial_point(lo_ocp *o, const double *z)
+double lo_ocp_initial_point(lo_ocp *o, const double *z, int side)
 {
-    const double *z0 = z, *z1 = z + o->nv;
-    double ih = 1.0 / o->h[1];
-    memcpy(o->pc, z0, (size_t)o->nv * sizeof(double));
-    for (int k = 0; k < o->nx; k++)
-        o->xdc[k] = (z1[k] - z0[k]) * ih;
+    memcpy(o->pc, z, (size_t)o->nv * sizeof(double));
+    memcpy(o->xdc, o->xd0 + (side ? o->nx : 0), (size_t)o->nx * sizeof(double));
     return o->t[0];
 }
 
@@ -799,10 +838,10 @@ int lo_ocp_eval_constraints(lo_ocp *o, const double *z, double *g)
         for (int r = 0; r < o->nf && !rc; r++)
             gi[r] *= o->row_inv[r];
     }
-    if (!rc && o->n0) {
-        /* node 0's rows, after the intervals' */
-        lo_ocp_initial_point(o, z);
-        double *g0 = g + (size_t)(o->n - 1) * o->nf;
+    for (int side = 0; side < 2 && !rc && o->n0; side++) {
+        /* node 0's envelope rows, after the intervals': the lower point's, then the upper's */
+        lo_ocp_initial_point(o, z, side);
+        double *g0 = g + (size_t)(o->n - 1) * o->nf + (size_t)side * o->n0;
         rc = o->dae.eval(o->dae.ctx, o->pc, o->xdc, o->pc + o->nx, o->fbuf, NULL, NULL, NULL);
         if (!rc && !all_finite(o->fbuf, o->nf)) rc = LO_EDOMAIN;
         for (int k = 0; k < o->n0 && !rc; k++)
@@ -815,7 +854,7 @@ int lo_ocp_eval_constraints(lo_ocp *o, const double *z, double *g)
 
 int lo_ocp_jac_nnz(const lo_ocp *o)
 {
-    return (o->n - 1) * o->blk.nnz + o->blk0.nnz;
+    return (o->n - 1) * o->blk.nnz + 2 * o->blk0.nnz;
 }
 
 void lo_ocp_jac_structure(const lo_ocp *o, int *rows, int *cols)
@@ -827,11 +866,14 @@ void lo_ocp_jac_structure(const lo_ocp *o, int *rows, int *cols)
             cols[off + k] = c0 + o->blk.col[k];
         }
     }
-    /* node 0's rows over nodes 0 and 1 */
-    int off = (o->n - 1) * o->blk.nnz, r0 = (o->n - 1) * o->nf;
-    for (int k = 0; k < o->blk0.nnz; k++) {
-        rows[off + k] = r0 + o->blk0.row[k];
-        cols[off + k] = o->blk0.col[k];
+    /* node 0's envelope rows over node 0 only: the lower point's block, then the upper's */
+    for (int side = 0; side < 2; side++) {
+        int off = (o->n - 1) * o->blk.nnz + side * o->blk0.nnz;
+        int r0 = (o->n - 1) * o->nf + side * o->n0;
+        for (int k = 0; k < o->blk0.nnz; k++) {
+            rows[off + k] = r0 + o->blk0.row[k];
+            cols[off + k] = o->blk0.col[k];
+        }
     }
 }
 
@@ -879,11 +921,11 @@ int lo_ocp_eval_jacobian(lo_ocp *o, const double *z, double *values)
         if ((rc = dae_jacobians(o))) break;
         block_values(o, &o->blk, o->cx, 1.0 / o->h[i], values + (size_t)(i - 1) * o->blk.nnz);
     }
-    if (!rc && o->n0) {
-        lo_ocp_initial_point(o, z);
+    for (int side = 0; side < 2 && !rc && o->n0; side++) {
+        lo_ocp_initial_point(o, z, side);
         if (!(rc = dae_jacobians(o)))
-            block_values(o, &o->blk0, 0.0, 1.0 / o->h[1],
-                         values + (size_t)(o->n - 1) * o->blk.nnz);
+            block_values(o, &o->blk0, 0.0, 0.0,
+                         values + (size_t)(o->n - 1) * o->blk.nnz + (size_t)side * o->blk0.nnz);
     }
     o->stats.n_jac++;
     o->stats.seconds += lo_mono() - t0;

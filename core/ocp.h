@@ -14,43 +14,43 @@
  *   backward Euler (default): x_c = x_i,              u_c = u_i,              t_c = t_i
  *   midpoint:                 x_c = (x_{i-1}+x_i)/2,  u_c = (u_{i-1}+u_i)/2,  t_c = (t_{i-1}+t_i)/2
  * and in both xdot_c = (x_i - x_{i-1})/h_i. Constraints: f(x_c, xdot_c, u_c) = 0 for i = 1..N-1,
- * row (i-1) nf + r for residual r; then, when declared (lo_ocp_set_initial_rows), a chosen set
- * of residual rows also at node 0, rows (N-1) nf + k (see "Node 0" below). With backward Euler
- * and no initial rows on u, u_0 enters neither constraints nor objective (it is reported but
- * meaningless; lo_ocp_controls_at_node0); the caller may fix it.
+ * row (i-1) nf + r for residual r; then, when declared (lo_ocp_set_initial_rows), two inequality
+ * rows per chosen residual at node 0, rows (N-1) nf + k and (N-1) nf + n0 + k (see "Node 0"
+ * below). With backward Euler and no initial rows on u, u_0 enters neither constraints nor
+ * objective (it is reported but meaningless; lo_ocp_controls_at_node0); the caller may fix it.
  *
  * Node 0. The intervals' constraints reach x_0 only through interval 1's difference quotient,
  * so a state whose value at node 0 neither a bound nor an initial condition fixes is free there:
- * for the skier the muscles' fibre lengths and activations (the default 60-node baseline had
- * 60 kN of iliopsoas force at node 0, data/STUDY.md "Node 0's muscle states"; through lce_0 the
- * first interval's lcedot, and so the first nodes' forces, were nearly free too).
- * lo_ocp_set_initial_rows imposes chosen rows r also at
- *   p_0 = (x_0, (x_1 - x_0)/h_1, u_0),
- * node 0's own state and control with the first interval's difference quotient: nodes 0 and 1
- * share one xdot, as if interval 1's point moved to its left end (the interval map with weight 0
- * on node 1, which is how ocp.c and ocp_hessian.c build it). Only rows that are first order in
- * states free at node 0 may be declared: each such row adds one equation for node 0's own value
- * of its state (and u_0), which the dynamics imply anyway as h_1 -> 0. The kinematic rows
- * qdot - dq/dt = 0 are the counter-example: imposed at node 0 and at node 1 with the one
- * quotient (q_1 - q_0)/h_1 they give qdot_0 = qdot_1 (backward Euler; with the midpoint's
- * (qdot_0 + qdot_1)/2 the same), so the multibody rows of interval 1 see the acceleration
- * (qdot_1 - qdot_0)/h_1 = 0 and demand static equilibrium at t_1: infeasible in flight, where
- * gravity accelerates every body. The multibody rows at node 0 (without the kinematic ones) would
- * put interval 1's one acceleration into the equations of motion at two states, (q_0, qdot_0)
- * and (q_1, qdot_1); the rows of the trunk's three coordinates contain no muscle force and no
- * control, so they become conditions between the fixed initial posture and node 1 that the
- * dynamics do not imply (their second-order terms differ by O(h_1)). The muscles' rows are first
- * order in their own states (da/dt from a and u; dlce/dt from lce, a and q): at node 0 they
- * make a_0 an activation reachable from u_0 and lce_0 the fibre length consistent with
- * (a_0, q_0), so node 0's muscle forces lie on the force-velocity curve, and the first
- * interval's adot and lcedot are one backward-Euler step of the same equations seen from both
- * ends.
+ * for the skier the muscles' fibre lengths (the default 60-node baseline had 60 kN of iliopsoas
+ * force at node 0, data/STUDY.md "Node 0's muscle states"). A free initial value is right for a
+ * state of an ODE: lce_0 and a_0 are initial conditions. What is wrong is an initial state no
+ * trajectory of the implicit equation can start from: f_r(x_0, xdot, u_0) = 0 solvable by no
+ * derivative the model allows. lo_ocp_set_initial_rows(rows, xdot_lo, xdot_hi) asks for each
+ * declared row r that such a derivative exists in the box [xdot_lo, xdot_hi]:
+ *   f_r(x_0, xdot_lo, u_0) >= 0   and   f_r(x_0, xdot_hi, u_0) <= 0,
+ * which for a row non-increasing in xdot over the box is exactly "some xdot in the box solves
+ * f_r = 0 at node 0" (intermediate values). Both rows involve node 0 only (no x_1, no 1/h), are
+ * inactive for any consistent initial state and, when active, bound node 0's state by the
+ * model's own envelope. Contract: each declared row is non-increasing in xdot over the box (only
+ * its own derivative components matter; the rest of xdot_lo/hi is what the point carries and
+ * should be values the row ignores); bounds are [0, inf) and (-inf, 0] in the row's scaled
+ * units (row scaling is positive, so the bounds hold). For the skier the rows are the 16
+ * contraction rows g = F_SEE - a F1(lce) F2(lcedot) - d lcedot - F_PEE, dg/dlcedot =
+ * -a F1 F2' - d < 0, with lcedot in [-vmax, vmax] (lo_ocp_model_initial_envelope): node 0's
+ * tendon force lies between the force-velocity curve's values at -vmax and +vmax.
  *
- * What a user sees: the result's node 0 (its states, its muscle forces, its xdot, which
- * lo_ocp_xdot gives node 1's) satisfies the declared rows to the constraint tolerance; u_0
- * becomes meaningful when a declared row depends on u. The multipliers of node 0's rows are the
- * last n0 of lambda, so a stored lambda of another layout must not be handed to this problem
- * (api/runner.c checks the count, result files store it).
+ * An earlier form imposed the rows as equations at (x_0, (x_1 - x_0)/h_1, u_0), node 0 sharing
+ * interval 1's difference quotient. That row differs from interval 1's own by O(h_1) (the same
+ * xdot, states O(h_1) apart): a near-duplicate whose Jacobian pair has a condition growing like
+ * 1/h, deciding lce_0 by an O(h) difference; the 120-node solve took 164-308 iterations instead
+ * of 57-81 (data/STUDY.md). The envelope has neither defect. The activation rows are not
+ * declared: a_0 in [0, 1] is an initial condition, and u_0 stays meaningless with backward Euler.
+ *
+ * What a user sees: node 0's muscle forces lie within the force-velocity envelope (to the
+ * constraint tolerance). The multipliers of node 0's rows are the last 2 n0 of lambda (lower
+ * points, then upper ones; near 0 when inactive), so a stored lambda of another layout must not
+ * be handed to this problem
+ * (api/runner.c checks the layout, result files store it as multipliers.initial_envelope_rows).
  *
  * Quadrature, consistent with the scheme: integral g dt ~ sum_i h_i g(point c of interval i)
  * (rectangle rule on nodes 1..N-1 for backward Euler, midpoint rule for midpoint); a term with a
@@ -118,10 +118,13 @@ struct lo_model;
  * "activation/<muscle>", "contraction/<muscle>", variable names lo_state_name() and
  * "u/<muscle>". Defined in ocp_model.c. */
 int lo_ocp_dae_from_model(struct lo_model *m, lo_dae *dae, lo_error *err);
-/* The skier's rows to impose at node 0 too (lo_ocp_set_initial_rows, "Node 0" above): every
- * row of kind activation and contraction (model_names.h, lo_row_kind), in row order. Writes at
- * most cap indices into rows; returns how many there are (32 for 16 muscles). */
-int lo_ocp_model_initial_rows(int *rows, int cap);
+/* The skier's node-0 envelope (lo_ocp_set_initial_rows, "Node 0" above): every row of kind
+ * contraction (model_names.h, lo_row_kind), in row order, with xdot_lo/xdot_hi [LO_NX] 0 except
+ * lcedot = -vmax / +vmax [Lceopt/s] (the model's muscle_shared.vmax; lce is in Lceopt). Writes at
+ * most cap indices into rows; returns how many there are (16), or a negative error when m has
+ * no parameters. */
+int lo_ocp_model_initial_envelope(const struct lo_model *m, int *rows, double *xdot_lo,
+                                  double *xdot_hi, int cap);
 
 enum lo_ocp_scheme { LO_SCHEME_BACKWARD_EULER = 0, LO_SCHEME_MIDPOINT = 1 };
 
@@ -147,15 +150,24 @@ const double *lo_ocp_times(const lo_ocp *ocp); /* [n] borrowed */
 const lo_dae *lo_ocp_dae(const lo_ocp *ocp);   /* borrowed copy of the dae struct */
 enum lo_ocp_scheme lo_ocp_scheme_of(const lo_ocp *ocp);
 int lo_ocp_nvar(const lo_ocp *ocp); /* n (nx + nu) */
-int lo_ocp_ncon(const lo_ocp *ocp); /* (n - 1) nf + n0 */
+int lo_ocp_ncon(const lo_ocp *ocp); /* (n - 1) nf + 2 n0 */
 
-/* Imposes the DAE rows rows[nrows] (distinct, 0..nf-1; first-order rows only, "Node 0" above)
- * also at node 0, as NLP rows (n - 1) nf + k in the order given; nrows = 0 removes them. Copies
- * rows; drops the Hessian's pattern (rebuilt at the next lo_ocp_hess_* call). Call before a
- * solve: it changes ncon and the Jacobian's pattern. 0 or LO_EINVAL naming the row. */
-int lo_ocp_set_initial_rows(lo_ocp *ocp, int nrows, const int *rows, lo_error *err);
-/* The number n0 of node-0 rows, and (rows not NULL) the rows (borrowed, NULL when none). */
+/* Imposes node 0's envelope ("Node 0" above) for the DAE rows rows[nrows] (distinct, 0..nf-1;
+ * each non-increasing in xdot over [xdot_lo, xdot_hi], [nx] each, finite, lo <= hi): NLP rows
+ * (n - 1) nf + k, f at (x_0, xdot_lo, u_0) in [0, inf), and (n - 1) nf + nrows + k, f at
+ * (x_0, xdot_hi, u_0) in (-inf, 0], in the order given; nrows = 0 removes them. Copies its
+ * arguments; drops the Hessian's pattern (rebuilt at the next lo_ocp_hess_* call). Call before
+ * a solve: it changes ncon, the bounds and the Jacobian's pattern. 0 or LO_EINVAL naming the row
+ * or the state. */
+int lo_ocp_set_initial_rows(lo_ocp *ocp, int nrows, const int *rows, const double *xdot_lo,
+                            const double *xdot_hi, lo_error *err);
+/* The number n0 of DAE rows with a node-0 envelope (2 n0 NLP rows), and (rows not NULL) the
+ * rows (borrowed, NULL when none). */
 int lo_ocp_initial_rows(const lo_ocp *ocp, const int **rows);
+/* Lower and upper bounds of every constraint row [ncon] (borrowed, scaled row units): 0 and 0
+ * on the intervals' rows, [0, inf) and (-inf, 0] on node 0's envelope rows. */
+const double *lo_ocp_con_lower(const lo_ocp *ocp);
+const double *lo_ocp_con_upper(const lo_ocp *ocp);
 /* The DAE residual (0..nf-1) of NLP constraint row `row`, or -1 out of range. */
 int lo_ocp_row_dae(const lo_ocp *ocp, int row);
 /* 1 when u_0 enters the constraints (midpoint, or a node-0 row that depends on u), else 0. */
@@ -312,7 +324,6 @@ typedef struct lo_ocp_hess_info {
     int probed;      /* points the pattern was probed at (0: structural product) */
     int node_nnz;    /* lower-triangle entries of one node's diagonal block */
     int coupling_nnz; /* entries of the block between node i and node i-1 */
-    int initial_nnz; /* entries only node 0's rows add (at the end of the pattern) */
     int nnz;         /* whole NLP */
 } lo_ocp_hess_info;
 int lo_ocp_hess_info_get(lo_ocp *ocp, lo_ocp_hess_info *info);

@@ -60,16 +60,15 @@
  * precomputed at setup; an evaluation is then per interval (colours + 1) DAE evaluations, the
  * recovery and the scatter, with no allocation.
  *
- * Node 0's rows (ocp.h, "Node 0") are one more point, p_0 = (x_0, (x_1 - x_0)/h_1, u_0): the
- * interval map with c_x = 0 on interval 1 (combos_of and point_terms take c_x, so the chain rule
- * is the intervals' own). Its H_p is the same finite difference (interval_fd) with the
- * multipliers of node 0's rows only and no objective term; of it only the entries in the
- * structural product of the declared rows are scattered (the multibody rows' entries are exactly
- * zero there). They land in D_0, D_1 and O_1 where those have the entry; the rest are appended
- * after the regular blocks, so the intervals' pattern is unchanged. For the skier with backward
- * Euler these are the (lce_1, a_0) entries of the contraction rows' d2/dlcedot da (an interval's
- * O block has the transposed (a_i, lce_{i-1})): 16 with a probed pattern, 54 with the
- * structural product (which adds (lce_1, q_0)); with the midpoint rule none.
+ * Node 0's envelope rows (ocp.h, "Node 0") are two more points, (x_0, xdot_lo, u_0) and
+ * (x_0, xdot_hi, u_0), each with the multipliers of its own rows. Their H_p is the same finite
+ * difference (interval_fd) with those multipliers and no objective term; xdot is a constant
+ * there, so only its (x, u) x (x, u) block counts (combos_of with fixed_xdot: node 0's x and u,
+ * weight 1, no 1/h), restricted to the structural product of the declared rows (the other rows'
+ * entries are exactly zero), and it lands in D_0: the intervals reach the same (x, u) pairs of
+ * every node, so the pattern is the intervals' own. (The first form of node 0's rows, at
+ * (x_0, (x_1 - x_0)/h_1, u_0), also reached D_1, O_1 and 16-54 entries outside the blocks;
+ * the envelope needs none of that.)
  */
 #include <math.h>
 #include <stdlib.h>
@@ -112,16 +111,12 @@ struct ocp_hess {
     int *d_r, *d_c; /* [nD] node-local variables, r >= c */
     int *o_r, *o_c; /* [nO] o_r of node i, o_c of node i-1 */
     int *ddiag, *odiag; /* [nv] positions of (v, v) in D and in O */
-    /* node 0's rows (lo_ocp_set_initial_rows): their H_p at node 0's point, scattered through
-     * the interval map with weight 0 on node 1 into D_0, D_1, O_1 and, where those lack the
-     * entry, into nX extra entries after the regular blocks */
+    /* node 0's envelope rows (lo_ocp_set_initial_rows): their H_p at node 0's two points, the
+     * (x_0, u_0) block only (xdot constant there), scattered into D_0 */
     int nsc0;
-    int *sc0_src;          /* [nsc0] H_p entry */
-    size_t *sc0_abs;       /* [nsc0] position in the NLP Hessian's values */
-    unsigned char *sc0_pow; /* [nsc0] power of 1/h_1 */
-    double *sc0_c0;        /* [nsc0] */
-    int nX;
-    int *x_r, *x_c;        /* [nX] NLP row, column (row >= col) */
+    int *sc0_src;    /* [nsc0] H_p entry */
+    int *sc0_pos;    /* [nsc0] position in D_0 */
+    double *sc0_c0;  /* [nsc0] */
     /* work */
     double *p, *pp, *g0, *g1, *g2, *hp, *eps;
     double *fb, *jx, *jxd, *ju;
@@ -155,11 +150,8 @@ void lo_ocp_hess_free(struct ocp_hess *h)
     free(h->ddiag);
     free(h->odiag);
     free(h->sc0_src);
-    free(h->sc0_abs);
-    free(h->sc0_pow);
+    free(h->sc0_pos);
     free(h->sc0_c0);
-    free(h->x_r);
-    free(h->x_c);
     free(h->p);
     free(h->pp);
     free(h->g0);
@@ -266,16 +258,17 @@ typedef struct combo {
 } combo;
 
 /* How p variable a depends on the two nodes of a point with weight cx on the right node
- * (x_c = cx x_i + (1 - cx) x_{i-1}, u_c alike, xdot_c = (x_i - x_{i-1})/h): 1 or 2 combos; a
- * zero weight gives none. Intervals: cx = o->cx; node 0's rows: cx = 0 on interval 1. */
-static int combos_of(const lo_ocp *o, double cx, int a, combo *c)
+ * (x_c = cx x_i + (1 - cx) x_{i-1}, u_c alike, xdot_c = (x_i - x_{i-1})/h, or a constant when
+ * fixed_xdot): 0, 1 or 2 combos; a zero weight gives none. Intervals: cx = o->cx; node 0's
+ * envelope points: cx = 0 and fixed_xdot, so only node 0's x and u. */
+static int combos_of(const lo_ocp *o, double cx, int fixed_xdot, int a, combo *c)
 {
     int nx = o->nx, n = 0;
     if (a < nx || a >= 2 * nx) {
         int v = a < nx ? a : a - nx;
         if (cx > 0) c[n++] = (combo){v, 1, cx, 0};
         if (cx < 1) c[n++] = (combo){v, 0, 1.0 - cx, 0};
-    } else {
+    } else if (!fixed_xdot) {
         int v = a - nx;
         c[n++] = (combo){v, 1, 1.0, 1};
         c[n++] = (combo){v, 0, -1.0, 1};
@@ -293,7 +286,7 @@ typedef struct hterm {
 /* Every contribution of the H_p entries (pidx >= 0; with keep, only where keep[a np + b]) of a
  * point with weight cx on the right node: the chain rule A^T H_p A of the map, as entries.
  * out[] may be NULL (counting). Returns their number. */
-static int point_terms(const lo_ocp *o, const int *pidx, int np, double cx,
+static int point_terms(const lo_ocp *o, const int *pidx, int np, double cx, int fixed_xdot,
                        const unsigned char *keep, hterm *out)
 {
     combo ca[2], cb[2];
@@ -302,7 +295,7 @@ static int point_terms(const lo_ocp *o, const int *pidx, int np, double cx,
         for (int a = b; a < np; a++) {
             int e = pidx[(size_t)a * np + b];
             if (e < 0 || (keep && !keep[(size_t)a * np + b])) continue;
-            int na = combos_of(o, cx, a, ca), nb = combos_of(o, cx, b, cb);
+            int na = combos_of(o, cx, fixed_xdot, a, ca), nb = combos_of(o, cx, fixed_xdot, b, cb);
             for (int s = 0; s < na; s++)
                 for (int t = 0; t < nb; t++) {
                     if (a == b && t < s) continue; /* unordered pairs of one variable */
@@ -398,22 +391,21 @@ static int probe(lo_ocp *o, struct ocp_hess *h, const double *z, unsigned char *
 
 /* Node 0's block (ocp.h, "Node 0"): the H_p entries that the declared rows can reach (the FD
  * pattern S restricted to their structural product vars(r) x vars(r), so the multibody rows'
- * entries, zero there, are not scattered), mapped by the interval map with weight 0 on node 1
- * (x_0, (x_1 - x_0)/h_1, u_0) to D_0, D_1 and O_1, found in the regular blocks' numbering Dm, Om
- * where they are and appended as extra entries where not (e.g. (lce_1, a_0) from the
- * contraction rows' d2/dlcedot da: an interval's O block has (a_i, lce_{i-1}), its transpose).
- * rowvars, nrv: every DAE row's p variables. 0 or LO_ENOMEM. */
+ * entries, zero there, are not scattered) among node 0's x and u (xdot is constant at the
+ * envelope points), mapped into D_0. Every one is in D's numbering Dm already: the intervals'
+ * points reach the same (x, u) pairs of a node (backward Euler on node i, the midpoint on both),
+ * so node 0's rows add no entry to the pattern. rowvars, nrv: every DAE row's p variables.
+ * 0, LO_ENOMEM, or LO_EINTERNAL if an entry were missing from D. */
 static int initial_block(lo_ocp *o, struct ocp_hess *h, const int *pidx, const unsigned char *S,
-                         const int *rowvars, const int *nrv, const int *Dm, const int *Om)
+                         const int *rowvars, const int *nrv, const int *Dm)
 {
-    int np = h->np, nv = o->nv, n = o->n;
-    h->nsc0 = h->nX = 0;
+    int np = h->np, nv = o->nv;
+    h->nsc0 = 0;
     if (o->n0 == 0) return 0;
     unsigned char *keep = calloc((size_t)np * np, 1);
-    int *xmap = malloc((size_t)3 * nv * nv * sizeof(int));
     hterm *t0 = NULL;
     int rc = LO_ENOMEM;
-    if (!keep || !xmap) goto out;
+    if (!keep) goto out;
     for (int q = 0; q < o->n0; q++) {
         const int *vr = rowvars + (size_t)o->rows0[q] * np;
         for (int a = 0; a < nrv[o->rows0[q]]; a++)
@@ -422,46 +414,28 @@ static int initial_block(lo_ocp *o, struct ocp_hess *h, const int *pidx, const u
                 keep[k] = S[k];
             }
     }
-    int nt = point_terms(o, pidx, np, 0.0, keep, NULL);
+    int nt = point_terms(o, pidx, np, 0.0, 1, keep, NULL);
     t0 = malloc(((size_t)nt + 1) * sizeof(hterm));
     h->sc0_src = malloc(((size_t)nt + 1) * sizeof(int));
-    h->sc0_abs = malloc(((size_t)nt + 1) * sizeof(size_t));
-    h->sc0_pow = malloc((size_t)nt + 1);
+    h->sc0_pos = malloc(((size_t)nt + 1) * sizeof(int));
     h->sc0_c0 = malloc(((size_t)nt + 1) * sizeof(double));
-    h->x_r = malloc(((size_t)nt + 1) * sizeof(int));
-    h->x_c = malloc(((size_t)nt + 1) * sizeof(int));
-    if (!t0 || !h->sc0_src || !h->sc0_abs || !h->sc0_pow || !h->sc0_c0 || !h->x_r || !h->x_c)
-        goto out;
-    point_terms(o, pidx, np, 0.0, keep, t0);
-    for (size_t k = 0; k < (size_t)3 * nv * nv; k++)
-        xmap[k] = -1;
-    size_t per = (size_t)h->nD + h->nO, reg = (size_t)n * h->nD + (size_t)(n - 1) * h->nO;
+    if (!t0 || !h->sc0_src || !h->sc0_pos || !h->sc0_c0) goto out;
+    point_terms(o, pidx, np, 0.0, 1, keep, t0);
     for (int q = 0; q < nt; q++) {
         const hterm *ht = &t0[q];
-        size_t rcix = (size_t)ht->r * nv + ht->c;
-        int pos = (ht->kind == 2 ? Om : Dm)[rcix];
-        size_t abs;
-        if (pos >= 0) {
-            /* D_0 at 0, D_1 at per, O_1 at per - nO (ocp_hessian.c's essay: [D_0, O_1, D_1, ...]) */
-            abs = (ht->kind == 0 ? 0 : ht->kind == 1 ? per : per - (size_t)h->nO) + (size_t)pos;
-        } else {
-            int *xm = &xmap[(size_t)ht->kind * nv * nv + rcix];
-            if (*xm < 0) {
-                *xm = h->nX++;
-                h->x_r[*xm] = (ht->kind == 0 ? 0 : nv) + ht->r;
-                h->x_c[*xm] = (ht->kind == 1 ? nv : 0) + ht->c;
-            }
-            abs = reg + (size_t)*xm;
+        int pos = ht->kind == 0 ? Dm[(size_t)ht->r * nv + ht->c] : -1;
+        if (pos < 0 || ht->pow != 0) {
+            rc = LO_EINTERNAL;
+            goto out;
         }
         h->sc0_src[q] = ht->src;
-        h->sc0_abs[q] = abs;
-        h->sc0_pow[q] = (unsigned char)ht->pow;
+        h->sc0_pos[q] = pos;
         h->sc0_c0[q] = ht->c0;
     }
     h->nsc0 = nt;
     rc = 0;
 out:
-    free(keep), free(xmap), free(t0);
+    free(keep), free(t0);
     return rc;
 }
 
@@ -624,7 +598,7 @@ static int hess_build(lo_ocp *o, const double *z)
         Dm[k] = Om[k] = 0;
     for (int v = 0; v < nv; v++)
         Dm[(size_t)v * nv + v] = Om[(size_t)v * nv + v] = 1;
-    h->nsc = point_terms(o, pidx, np, o->cx, NULL, NULL);
+    h->nsc = point_terms(o, pidx, np, o->cx, 0, NULL, NULL);
     terms = malloc(((size_t)h->nsc + 1) * sizeof(hterm));
     h->sc_src = malloc(((size_t)h->nsc + 1) * sizeof(int));
     h->sc_pos = malloc(((size_t)h->nsc + 1) * sizeof(int));
@@ -632,7 +606,7 @@ static int hess_build(lo_ocp *o, const double *z)
     h->sc_pow = malloc((size_t)h->nsc + 1);
     h->sc_c0 = malloc(((size_t)h->nsc + 1) * sizeof(double));
     if (!terms || !h->sc_src || !h->sc_pos || !h->sc_kind || !h->sc_pow || !h->sc_c0) goto out;
-    point_terms(o, pidx, np, o->cx, NULL, terms);
+    point_terms(o, pidx, np, o->cx, 0, NULL, terms);
     for (int q = 0; q < h->nsc; q++)
         (terms[q].kind == 2 ? Om : Dm)[(size_t)terms[q].r * nv + terms[q].c] = 1;
     /* number the blocks' entries (column-major, lower triangle for D) */
@@ -667,7 +641,7 @@ static int hess_build(lo_ocp *o, const double *z)
         h->sc_pow[q] = (unsigned char)terms[q].pow;
         h->sc_c0[q] = terms[q].c0;
     }
-    if ((rc = initial_block(o, h, pidx, S, rowvars, nrv, Dm, Om)) != 0) goto out;
+    if ((rc = initial_block(o, h, pidx, S, rowvars, nrv, Dm)) != 0) goto out;
     rc = LO_ENOMEM;
 
     /* work arrays */
@@ -747,7 +721,7 @@ int lo_ocp_hess_nnz(lo_ocp *o)
 {
     int rc = hess_ready(o);
     if (rc) return rc;
-    return o->n * o->hess->nD + (o->n - 1) * o->hess->nO + o->hess->nX;
+    return o->n * o->hess->nD + (o->n - 1) * o->hess->nO;
 }
 
 static size_t d_base(const struct ocp_hess *h, int k)
@@ -773,9 +747,6 @@ void lo_ocp_hess_structure(lo_ocp *o, int *rows, int *cols)
         for (int e = 0; e < h->nO; e++)
             rows[b + e] = z0 + h->o_r[e], cols[b + e] = z0 - o->nv + h->o_c[e];
     }
-    size_t reg = (size_t)o->n * h->nD + (size_t)(o->n - 1) * h->nO;
-    for (int e = 0; e < h->nX; e++)
-        rows[reg + e] = h->x_r[e], cols[reg + e] = h->x_c[e];
 }
 
 int lo_ocp_hess_info_get(lo_ocp *o, lo_ocp_hess_info *info)
@@ -790,8 +761,7 @@ int lo_ocp_hess_info_get(lo_ocp *o, lo_ocp_hess_info *info)
     info->probed = h->probed;
     info->node_nnz = h->nD;
     info->coupling_nnz = h->nO;
-    info->initial_nnz = h->nX;
-    info->nnz = o->n * h->nD + (o->n - 1) * h->nO + h->nX;
+    info->nnz = o->n * h->nD + (o->n - 1) * h->nO;
     return 0;
 }
 
@@ -922,7 +892,7 @@ int lo_ocp_eval_hessian(lo_ocp *o, const double *z, double sigma, const double *
     if (rc) return rc;
     struct ocp_hess *h = o->hess;
     int n = o->n, nx = o->nx;
-    size_t nnz = (size_t)n * h->nD + (size_t)(n - 1) * h->nO + (size_t)h->nX;
+    size_t nnz = (size_t)n * h->nD + (size_t)(n - 1) * h->nO;
     memset(values, 0, nnz * sizeof(double));
     double cs[LO_OCP_MAX_TERMS], gs[LO_OCP_MAX_TERMS];
     for (int i = 1; i < n && !rc; i++) {
@@ -978,14 +948,15 @@ int lo_ocp_eval_hessian(lo_ocp *o, const double *z, double sigma, const double *
         for (int s = 0; s < h->nsc; s++)
             blk[h->sc_kind[s]][h->sc_pos[s]] += h->sc_c0[s] * ihp[h->sc_pow[s]] * h->hp[h->sc_src[s]];
     }
-    /* node 0's rows: their multipliers only (no objective term lives at node 0), the same
-     * differences at node 0's point, the scatter of the map with weight 0 on node 1 */
-    if (!rc && h->nsc0 > 0) {
-        double t0p = lo_ocp_initial_point(o, z), ih = 1.0 / o->h[1];
+    /* node 0's envelope rows: their multipliers only (no objective term lives there), the
+     * same differences at each of node 0's two points (lower: rows (n-1) nf + k, upper:
+     * + n0), the (x_0, u_0) block scattered into D_0 */
+    for (int side = 0; side < 2 && !rc && h->nsc0 > 0; side++) {
+        double t0p = lo_ocp_initial_point(o, z, side);
         memcpy(h->p, o->pc, (size_t)nx * sizeof(double));
         memcpy(h->p + nx, o->xdc, (size_t)nx * sizeof(double));
         memcpy(h->p + 2 * nx, o->pc + nx, (size_t)o->nu * sizeof(double));
-        const double *lam_row = lambda + (size_t)(n - 1) * o->nf;
+        const double *lam_row = lambda + (size_t)(n - 1) * o->nf + (size_t)side * o->n0;
         double *lam = o->lam_s;
         int any = 0;
         memset(lam, 0, (size_t)o->nf * sizeof(double));
@@ -994,13 +965,14 @@ int lo_ocp_eval_hessian(lo_ocp *o, const double *z, double sigma, const double *
             lam[r] = lam_row[k] * o->row_inv[r];
             any |= lam[r] != 0.0;
         }
+        if (!any) continue;
         for (int k = 0; k < o->nterms; k++)
             cs[k] = 0.0;
         memset(h->hp, 0, (size_t)h->pnnz * sizeof(double));
-        if (any) rc = interval_fd(o, h, t0p, lam, cs);
-        double ihp[3] = {1.0, ih, ih * ih};
+        rc = interval_fd(o, h, t0p, lam, cs);
+        double *d0 = values + d_base(h, 0);
         for (int s = 0; s < h->nsc0 && !rc; s++)
-            values[h->sc0_abs[s]] += h->sc0_c0[s] * ihp[h->sc0_pow[s]] * h->hp[h->sc0_src[s]];
+            d0[h->sc0_pos[s]] += h->sc0_c0[s] * h->hp[h->sc0_src[s]];
     }
     /* du regularisation: w s sum (u_i - u_{i-1})^2, between the nodes directly */
     for (int k = 0; k < o->nterms && !rc && sigma != 0; k++) {

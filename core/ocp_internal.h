@@ -31,7 +31,7 @@ typedef struct ocp_term {
 /* The Jacobian of a block of constraint rows that depends on two neighbouring nodes (local
  * columns c < nv: the left node, else the right one) through a collocation point with weight cx
  * on the right node (ocp.c): the intervals' block (cx = 1 or 1/2, every DAE row) and node 0's
- * (cx = 0, the declared initial rows). The local pattern is column-sorted, each entry once; the
+ * envelope (cx = 0 and a constant xdot: node 0's columns only, the declared initial rows). The local pattern is column-sorted, each entry once; the
  * maps take every DAE Jacobian entry to its one or two local positions (-1: none). */
 typedef struct ocp_jblock {
     int nnz;
@@ -55,10 +55,12 @@ struct lo_ocp {
     /* Jacobian: the interval block, and node 0's (lo_ocp_set_initial_rows) */
     ocp_jblock blk;
     ocp_jblock blk0;
-    /* DAE rows also imposed at node 0, at (x_0, (x_1 - x_0)/h_1, u_0): NLP rows
-     * (n - 1) nf + k, k = 0..n0-1, after every interval's */
+    /* DAE rows whose envelope is imposed at node 0 (ocp.h, "Node 0"): f_r(x_0, xdot_lo, u_0) >= 0
+     * at NLP row (n - 1) nf + k and f_r(x_0, xdot_hi, u_0) <= 0 at (n - 1) nf + n0 + k */
     int n0;
     int *rows0; /* [n0] */
+    double *xd0; /* [2 nx] xdot_lo, then xdot_hi */
+    double *gl, *gu; /* [ncon] constraint bounds (0 on the intervals' rows) */
     /* work arrays */
     double *pc;               /* [nv] collocation point [x_c, u_c] */
     double *xdc;              /* [nx] xdot_c */
@@ -83,7 +85,8 @@ struct ocp_hess;
 void lo_ocp_hess_free(struct ocp_hess *h);
 /* Fills o->pc, o->xdc with the collocation point of interval i (1..n-1); returns its time (ocp.c). */
 double lo_ocp_colloc_point(lo_ocp *o, const double *z, int i);
-/* Fills o->pc, o->xdc with node 0's point (x_0, (x_1 - x_0)/h_1, u_0); returns t_0 (ocp.c). */
-double lo_ocp_initial_point(lo_ocp *o, const double *z);
+/* Fills o->pc, o->xdc with node 0's envelope point (x_0, xdot_lo, u_0) (side 0) or
+ * (x_0, xdot_hi, u_0) (side 1); returns t_0 (ocp.c). */
+double lo_ocp_initial_point(lo_ocp *o, const double *z, int side);
 
 #endif

@@ -10,8 +10,8 @@
  *   rows 50..65  "activation/<muscle>"  He et al. 1991                     [1/s]
  *   rows 66..81  "contraction/<muscle>" McLean et al. 2003 (gait2d form)   [Fmax]
  * Variable names are lo_state_name() ("q/knee_angle_r", "a/vasti_r", ...) and "u/<muscle>".
- * The activation and contraction rows are the ones imposed at node 0 too
- * (lo_ocp_model_initial_rows, ocp.h "Node 0"), chosen by their kind (lo_row_kind).
+ * The contraction rows get node 0's envelope (lo_ocp_model_initial_envelope, ocp.h "Node 0"):
+ * lcedot in [-vmax, vmax], chosen by their kind (lo_row_kind).
  *
  * Nominal sizes (ocp.h, "Scaling"): the multibody rows of the two translations in body weights
  * (BW = body_mass g [N], lo_model_params_body_weight), of the rotations in body-weight-metres
@@ -86,12 +86,21 @@ int lo_ocp_dae_from_model(struct lo_model *m, lo_dae *dae, lo_error *err)
     return 0;
 }
 
-int lo_ocp_model_initial_rows(int *rows, int cap)
+int lo_ocp_model_initial_envelope(const struct lo_model *m, int *rows, double *xdot_lo,
+                                  double *xdot_hi, int cap)
 {
+    const lo_model_params *p = m ? lo_model_params_of(m) : NULL;
+    if (!p) return LO_EINVAL;
+    double vmax = p->muscle_shared.vmax; /* [Lceopt/s]; the state lce is in Lceopt */
+    for (int v = 0; v < LO_NX && xdot_lo && xdot_hi; v++)
+        xdot_lo[v] = xdot_hi[v] = 0.0;
     int n = 0;
     for (int r = 0; r < LO_NX; r++) {
-        int kind = lo_row_kind(r);
-        if (kind != LO_ROW_ACTIVATION && kind != LO_ROW_CONTRACTION) continue;
+        if (lo_row_kind(r) != LO_ROW_CONTRACTION) continue;
+        if (xdot_lo && xdot_hi) {
+            xdot_lo[LO_X_LCE + lo_row_item(r)] = -vmax;
+            xdot_hi[LO_X_LCE + lo_row_item(r)] = vmax;
+        }
         if (rows && n < cap) rows[n] = r;
         n++;
     }

@@ -4,10 +4,10 @@
  *
  * What it writes, worst first: the outcome and what to try (iteration or time limit, infeasible,
  * diverging, out of memory naming the grid size and the address-space limit, a fatal evaluation
- * error); the DAE equations with the largest residual (name, value, node time, node 0's rows
- * among them; the residuals are in the scaled units of the constraint rows, ocp.h "Scaling");
- * variables sitting at a bound on a
- * large part of the grid (a saturated muscle: u = 1, or an activation at its bound; a variable at
+ * error); the DAE equations with the largest residual (name, value, node time; node 0's
+ * envelope rows among them by their distance outside their one-sided bounds; the residuals
+ * are in the scaled units of the constraint rows, ocp.h "Scaling"); variables sitting at a
+ * bound on a large part of the grid (a saturated muscle: u = 1, or an activation at its bound; a variable at
  * the 0 of a [0, hi] range is "off" and not reported); the number of evaluation errors.
  */
 #include <math.h>
@@ -189,6 +189,11 @@ static void diag_constraints(lo_ocp_result *r, lo_ocp *ocp, const double *z, dou
         lo_solve_diag_add(r, "The dynamics cannot be evaluated at the final iterate (non-finite values).");
         return;
     }
+    /* g becomes the signed distance to its bounds: the intervals' rows are equations (0, 0),
+     * node 0's envelope rows one-sided (ocp.h, "Node 0"; 0 when satisfied) */
+    const double *gl = lo_ocp_con_lower(ocp), *gu = lo_ocp_con_upper(ocp);
+    for (int k = 0; k < m; k++)
+        g[k] = g[k] < gl[k] ? g[k] - gl[k] : g[k] > gu[k] ? g[k] - gu[k] : 0.0;
     for (int k = 0; k < m; k++) {
         if (fabs(g[k]) > r->max_violation) {
             r->max_violation = fabs(g[k]);
@@ -211,9 +216,9 @@ static void diag_constraints(lo_ocp_result *r, lo_ocp *ocp, const double *z, dou
             int k = (i - 1) * nf + e;
             if (fabs(g[k]) > v) v = fabs(g[k]), kmax = k;
         }
-        for (int q = 0; q < n0; q++) {
-            int k = (r->n - 1) * nf + q; /* node 0's rows (ocp.h, "Node 0") */
-            if (rows0[q] == e && fabs(g[k]) > v) v = fabs(g[k]), kmax = k;
+        for (int q = 0; q < 2 * n0; q++) {
+            int k = (r->n - 1) * nf + q; /* node 0's envelope rows (ocp.h, "Node 0") */
+            if (rows0[q % n0] == e && fabs(g[k]) > v) v = fabs(g[k]), kmax = k;
         }
         if (kmax < 0 || !(v > o->constr_viol_tol)) continue;
         for (int w = 0; w < WORST_ROWS; w++) {
@@ -234,9 +239,10 @@ static void diag_constraints(lo_ocp_result *r, lo_ocp *ocp, const double *z, dou
         int i = lo_ocp_row_node(ocp, best[w]);
         if (i == 0)
             lo_solve_diag_add(r,
-                     "%s constraint violation: %s = %.3g at t = %.4f s (node 0, with the first "
-                     "interval's difference quotient)%s",
+                     "%s constraint violation: %s is %.3g outside node 0's envelope at t = "
+                     "%.4f s (%s end of its derivative's range)%s",
                      w == 0 ? "Largest" : "Next", name, g[best[w]], r->t[0],
+                     best[w] < (r->n - 1) * nf + n0 ? "the lower" : "the upper",
                      w == 0 ? "; the initial state is not consistent" : ".");
         else
             lo_solve_diag_add(r,

@@ -143,8 +143,9 @@ python3 - "$T/flight.json" "$T/flight2.json" <<'PY'
 import json, sys
 a = json.load(open(sys.argv[1])); b = json.load(open(sys.argv[2]))
 m = a["multipliers"]
-# the intervals' 82 rows each, then the muscles' 32 rows at node 0 (core/ocp.h, "Node 0")
-assert m["initial_rows"] == list(range(50, 82)), m.get("initial_rows")
+# the intervals' 82 rows each, then node 0's envelope of the 16 contraction rows, lower points
+# and upper ones (core/ocp.h, "Node 0")
+assert m["initial_envelope_rows"] == list(range(66, 82)), m.get("initial_envelope_rows")
 assert m["rows"] == "physical" and m["nvar"] == 11 * 98 and m["ncon"] == 10 * 82 + 32, (m["nvar"], m["ncon"])
 assert len(m["lambda"]) == m["ncon"] and len(m["z_L"]) == len(m["z_U"]) == m["nvar"]
 assert a["solver"]["warm_multipliers"] is False and b["solver"]["warm_multipliers"] is True

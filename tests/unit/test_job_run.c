@@ -360,25 +360,28 @@ static int warm_multipliers_used(const json_t *r)
     return json_is_true(json_object_get(json_object_get(r, "solver"), "warm_multipliers"));
 }
 
-/* The multipliers of node 0's rows (core/ocp.h, "Node 0") are the last ones of lambda, and a
- * result names them (multipliers.initial_rows: the 32 muscle rows). A start with the same
- * layout hands its multipliers over; one stored before that layout (no initial_rows, lambda
- * 32 shorter), or one whose initial_rows differ, is not handed them: the stage starts its duals
- * cold and a warning with field multipliers.initial_rows says why. */
+/* The multipliers of node 0's envelope rows (core/ocp.h, "Node 0") are the last 32 of lambda
+ * (16 lower points, 16 upper), and a result names their rows (multipliers.initial_envelope_rows:
+ * the 16 contraction rows). A start with the same layout hands its multipliers over; one stored
+ * before it is not handed them: round 6's (no node-0 rows, lambda 32 shorter) and the first
+ * form's (round 7's equations at node 0: multipliers.initial_rows, the 32 muscle rows, and a
+ * lambda of the same length as this layout's), and one whose rows differ. The stage then starts
+ * its duals cold and a warning with field multipliers.initial_envelope_rows says why. */
 static void warm_multipliers_need_the_same_rows(void)
 {
     json_t *ra = run_track(8, 0.06, NULL, NULL);
     ASSERT_TRUE(ra != NULL);
     json_t *m = json_object_get(ra, "multipliers");
     ASSERT_TRUE(m != NULL);
-    json_t *ir = json_object_get(m, "initial_rows");
+    json_t *ir = json_object_get(m, "initial_envelope_rows");
     long ncon = (long)json_integer_value(json_object_get(m, "ncon"));
-    fprintf(stderr, "multipliers: ncon %ld, %zu node-0 rows, the first %lld, lambda %zu\n", ncon,
-            json_array_size(ir), json_integer_value(json_array_get(ir, 0)),
+    fprintf(stderr, "multipliers: ncon %ld, %zu node-0 envelope rows, the first %lld, lambda %zu\n",
+            ncon, json_array_size(ir), json_integer_value(json_array_get(ir, 0)),
             json_array_size(json_object_get(m, "lambda")));
-    EXPECT_INT_EQ((int)json_array_size(ir), 32);
-    EXPECT_INT_EQ((int)ncon, 7 * 82 + 32);
-    EXPECT_INT_EQ((int)json_integer_value(json_array_get(ir, 0)), 50); /* activation/iliopsoas_r */
+    EXPECT_INT_EQ((int)json_array_size(ir), 16);
+    EXPECT_INT_EQ((int)ncon, 7 * 82 + 2 * 16);
+    EXPECT_INT_EQ((int)json_integer_value(json_array_get(ir, 0)), 66); /* contraction/iliopsoas_r */
+    EXPECT_TRUE(json_object_get(m, "initial_rows") == NULL);
 
     json_t *same = run_warm(ra);
     ASSERT_TRUE(same != NULL);
@@ -386,10 +389,10 @@ static void warm_multipliers_need_the_same_rows(void)
     EXPECT_TRUE(json_object_get(same, "warnings") == NULL);
     EXPECT_TRUE(warm_multipliers_used(same));
 
-    /* a result as round 6 wrote it: no node-0 rows in lambda, no initial_rows */
+    /* a result as round 6 wrote it: no node-0 rows in lambda, no initial_envelope_rows */
     json_t *old = json_deep_copy(ra);
     json_t *om = json_object_get(old, "multipliers");
-    json_object_del(om, "initial_rows");
+    json_object_del(om, "initial_envelope_rows");
     json_object_set_new(om, "ncon", json_integer(7 * 82));
     json_t *lam = json_object_get(om, "lambda");
     while (json_array_size(lam) > 7 * 82)
@@ -398,22 +401,41 @@ static void warm_multipliers_need_the_same_rows(void)
     ASSERT_TRUE(ro != NULL);
     json_t *wo = json_object_get(ro, "warnings");
     print_warnings("a start stored before node 0's rows", wo);
-    EXPECT_TRUE(has_warning(wo, "multipliers.initial_rows", "574 constraint rows with no node-0"));
+    EXPECT_TRUE(has_warning(wo, "multipliers.initial_envelope_rows",
+                            "574 constraint rows with no node-0"));
     EXPECT_TRUE(!warm_multipliers_used(ro));
+
+    /* a result as the first form wrote it: ncon the same (7 * 82 + 32), initial_rows the 32
+     * activation and contraction rows, no initial_envelope_rows */
+    json_t *first = json_deep_copy(ra);
+    json_t *fm = json_object_get(first, "multipliers");
+    json_object_del(fm, "initial_envelope_rows");
+    json_t *fr = json_array();
+    for (int r = 50; r < 82; r++)
+        json_array_append_new(fr, json_integer(r));
+    json_object_set_new(fm, "initial_rows", fr);
+    json_t *rf = run_warm(first);
+    ASSERT_TRUE(rf != NULL);
+    json_t *wf = json_object_get(rf, "warnings");
+    print_warnings("a start of the first form (equations at node 0)", wf);
+    EXPECT_TRUE(has_warning(wf, "multipliers.initial_envelope_rows",
+                            "606 constraint rows with no node-0"));
+    EXPECT_TRUE(!warm_multipliers_used(rf));
 
     /* the same count, other rows: not handed over either */
     json_t *other = json_deep_copy(ra);
-    json_array_set_new(json_object_get(json_object_get(other, "multipliers"), "initial_rows"), 0,
-                       json_integer(0));
+    json_array_set_new(
+        json_object_get(json_object_get(other, "multipliers"), "initial_envelope_rows"), 0,
+        json_integer(50));
     json_t *rx = run_warm(other);
     ASSERT_TRUE(rx != NULL);
     json_t *wx = json_object_get(rx, "warnings");
     print_warnings("other node-0 rows", wx);
-    EXPECT_TRUE(has_warning(wx, "multipliers.initial_rows", "with other node-0 rows"));
+    EXPECT_TRUE(has_warning(wx, "multipliers.initial_envelope_rows", "with other node-0"));
     EXPECT_TRUE(!warm_multipliers_used(rx));
 
-    json_decref(rx), json_decref(other), json_decref(ro), json_decref(old);
-    json_decref(same), json_decref(ra);
+    json_decref(rx), json_decref(other), json_decref(rf), json_decref(first);
+    json_decref(ro), json_decref(old), json_decref(same), json_decref(ra);
 }
 
 /* grid.refine_before_s and grid.refine_after_s move the dense window: a 21-node track job on

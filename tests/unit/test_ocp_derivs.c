@@ -67,10 +67,12 @@ static void check_dae(const lo_dae *d, const double *x, const double *xd, const 
     }
 }
 
-/* n0, rows0: DAE rows imposed at node 0 too (lo_ocp_set_initial_rows); their constraint
- * values are also checked against the DAE evaluated here at (x_0, (x_1 - x_0)/h_1, u_0). */
+/* n0, rows0: DAE rows with node 0's envelope (lo_ocp_set_initial_rows) at xdot xdl and xdh;
+ * their constraint values are also checked against the DAE evaluated here at (x_0, xdl, u_0)
+ * and (x_0, xdh, u_0), their bounds, and that their Jacobian reaches node 0's columns only. */
 static void check_nlp(const lo_dae *dae, enum lo_ocp_scheme scheme, const double *xlo,
-                      const double *xhi, double ulo, double uhi, int n0, const int *rows0)
+                      const double *xhi, double ulo, double uhi, int n0, const int *rows0,
+                      const double *xdl, const double *xdh)
 {
     int n = 7, nx = dae->nx, nv = nx + dae->nu;
     double t[7];
@@ -78,7 +80,7 @@ static void check_nlp(const lo_dae *dae, enum lo_ocp_scheme scheme, const double
     lo_ocp *o = NULL;
     lo_error err;
     ASSERT_INT_EQ(lo_ocp_create(dae, n, t, scheme, &o, &err), 0);
-    ASSERT_INT_EQ(lo_ocp_set_initial_rows(o, n0, rows0, &err), 0);
+    ASSERT_INT_EQ(lo_ocp_set_initial_rows(o, n0, rows0, xdl, xdh, &err), 0);
     int track_vars[2] = {0, nx}; /* a state and the control */
     double data[2 * 7], sigma[2] = {0.3, 0.5};
     for (int k = 0; k < 2 * n; k++)
@@ -95,7 +97,7 @@ static void check_nlp(const lo_dae *dae, enum lo_ocp_scheme scheme, const double
 
     int nvar = lo_ocp_nvar(o), m = lo_ocp_ncon(o), nnz = lo_ocp_jac_nnz(o);
     ASSERT_INT_EQ(nvar, n * nv);
-    ASSERT_INT_EQ(m, (n - 1) * dae->nf + n0);
+    ASSERT_INT_EQ(m, (n - 1) * dae->nf + 2 * n0);
     double *z = malloc(sizeof(double) * nvar), *grad = malloc(sizeof(double) * nvar);
     double *g0 = malloc(sizeof(double) * m), *gp = malloc(sizeof(double) * m);
     double *gm = malloc(sizeof(double) * m), *jv = malloc(sizeof(double) * nnz);
@@ -119,24 +121,33 @@ static void check_nlp(const lo_dae *dae, enum lo_ocp_scheme scheme, const double
     ASSERT_INT_EQ(lo_ocp_eval_gradient(o, z, grad), 0);
     ASSERT_INT_EQ(lo_ocp_eval_constraints(o, z, g0), 0);
     if (n0 > 0) {
-        double f[8], xd[8];
-        for (int v = 0; v < nx; v++)
-            xd[v] = (z[nv + v] - z[v]) / (t[1] - t[0]);
-        ASSERT_INT_EQ(dae->eval(dae->ctx, z, xd, z + nx, f, NULL, NULL, NULL), 0);
         const double *inv = lo_ocp_row_inv_nominal(o);
-        for (int k = 0; k < n0; k++) {
-            int row = (n - 1) * dae->nf + k;
-            EXPECT_NEAR(g0[row], f[rows0[k]] * inv[rows0[k]], 1e-14 * (1 + fabs(f[rows0[k]])));
-            EXPECT_INT_EQ(lo_ocp_row_node(o, row), 0);
-            EXPECT_INT_EQ(lo_ocp_row_dae(o, row), rows0[k]);
+        const double *gl = lo_ocp_con_lower(o), *gu = lo_ocp_con_upper(o);
+        for (int side = 0; side < 2; side++) {
+            double f[8];
+            ASSERT_INT_EQ(dae->eval(dae->ctx, z, side ? xdh : xdl, z + nx, f, NULL, NULL, NULL), 0);
+            for (int k = 0; k < n0; k++) {
+                int row = (n - 1) * dae->nf + side * n0 + k;
+                EXPECT_NEAR(g0[row], f[rows0[k]] * inv[rows0[k]], 1e-14 * (1 + fabs(f[rows0[k]])));
+                EXPECT_INT_EQ(lo_ocp_row_node(o, row), 0);
+                EXPECT_INT_EQ(lo_ocp_row_dae(o, row), rows0[k]);
+                /* lower point: f >= 0; upper point: f <= 0 */
+                EXPECT_NEAR(side ? gu[row] : gl[row], 0.0, 0);
+                EXPECT_TRUE(side ? gl[row] == -INFINITY : gu[row] == INFINITY);
+            }
         }
-        fprintf(stderr, "   %s, %d node-0 rows: node 0's first row %.4g\n",
-                scheme ? "midpoint" : "backward Euler", n0, g0[(n - 1) * dae->nf]);
+        for (int row = 0; row < (n - 1) * dae->nf; row++)
+            EXPECT_TRUE(gl[row] == 0.0 && gu[row] == 0.0);
+        fprintf(stderr, "   %s, %d node-0 envelope rows: node 0's first rows %.4g (lower), %.4g\n",
+                scheme ? "midpoint" : "backward Euler", n0, g0[(n - 1) * dae->nf],
+                g0[(n - 1) * dae->nf + n0]);
     }
     ASSERT_INT_EQ(lo_ocp_eval_jacobian(o, z, jv), 0);
     lo_ocp_jac_structure(o, jr, jc);
+    int beyond0 = 0;
     for (int k = 0; k < nnz; k++) {
         ASSERT_TRUE(jr[k] >= 0 && jr[k] < m && jc[k] >= 0 && jc[k] < nvar);
+        if (jr[k] >= (n - 1) * dae->nf && jc[k] >= nv) beyond0++; /* node 0's rows: node 0 only */
         EXPECT_TRUE(!in_pat[(size_t)jr[k] * nvar + jc[k]]); /* each entry once */
         in_pat[(size_t)jr[k] * nvar + jc[k]] = 1;
         dense[(size_t)jr[k] * nvar + jc[k]] = jv[k];
@@ -160,6 +171,7 @@ static void check_nlp(const lo_dae *dae, enum lo_ocp_scheme scheme, const double
         }
     }
     EXPECT_INT_EQ(bad, 0);
+    EXPECT_INT_EQ(beyond0, 0);
     lo_ocp_eval_stats st;
     lo_ocp_eval_stats_get(o, &st);
     EXPECT_TRUE(st.n_obj > 0 && st.n_jac == 1 && st.seconds > 0);
@@ -178,12 +190,13 @@ static void test_pendulum_derivs(void)
     double x[2] = {0.7, -1.2}, xd[2] = {0.4, 2.5}, u[1] = {0.3};
     check_dae(&d, x, xd, u);
     double lo[2] = {-2, -3}, hi[2] = {2, 3};
-    check_nlp(&d, LO_SCHEME_BACKWARD_EULER, lo, hi, -1, 1, 0, NULL);
-    check_nlp(&d, LO_SCHEME_MIDPOINT, lo, hi, -1, 1, 0, NULL);
-    /* a row at node 0 only for the machinery (physically the pendulum's rows are second order,
-     * ocp.h "Node 0") */
+    check_nlp(&d, LO_SCHEME_BACKWARD_EULER, lo, hi, -1, 1, 0, NULL, NULL, NULL);
+    check_nlp(&d, LO_SCHEME_MIDPOINT, lo, hi, -1, 1, 0, NULL, NULL, NULL);
+    /* a row at node 0 only for the machinery (the pendulum's row 1 grows with domega/dt, so it
+     * is no envelope, ocp.h "Node 0"; the derivatives do not care) */
     int r1[1] = {1};
-    check_nlp(&d, LO_SCHEME_BACKWARD_EULER, lo, hi, -1, 1, 1, r1);
+    double pl[2] = {-1.0, -4.0}, ph[2] = {1.0, 4.0};
+    check_nlp(&d, LO_SCHEME_BACKWARD_EULER, lo, hi, -1, 1, 1, r1, pl, ph);
 }
 
 static void test_muscle_derivs(void)
@@ -196,12 +209,14 @@ static void test_muscle_derivs(void)
     check_dae(&d, x, xd, u);
     /* states where the tendon is stretched and the fibre longer than optimal (no kinks) */
     double lo[4] = {0.318, -0.05, 0.05, 1.03}, hi[4] = {0.322, 0.05, 0.9, 1.06};
-    check_nlp(&d, LO_SCHEME_BACKWARD_EULER, lo, hi, 0.05, 0.95, 0, NULL);
-    check_nlp(&d, LO_SCHEME_MIDPOINT, lo, hi, 0.05, 0.95, 0, NULL);
-    /* the muscle's own rows at node 0 too, contraction before activation (any order) */
+    check_nlp(&d, LO_SCHEME_BACKWARD_EULER, lo, hi, 0.05, 0.95, 0, NULL, NULL, NULL);
+    check_nlp(&d, LO_SCHEME_MIDPOINT, lo, hi, 0.05, 0.95, 0, NULL, NULL, NULL);
+    /* the contraction row's envelope (lcedot in [-vmax, vmax]) and, for the machinery, the
+     * activation row's, contraction first (any order) */
     int r0[2] = {3, 2};
-    check_nlp(&d, LO_SCHEME_BACKWARD_EULER, lo, hi, 0.05, 0.95, 2, r0);
-    check_nlp(&d, LO_SCHEME_MIDPOINT, lo, hi, 0.05, 0.95, 2, r0);
+    double ml[4] = {0, 0, -2.0, -p.vmax}, mh[4] = {0, 0, 2.0, p.vmax};
+    check_nlp(&d, LO_SCHEME_BACKWARD_EULER, lo, hi, 0.05, 0.95, 2, r0, ml, mh);
+    check_nlp(&d, LO_SCHEME_MIDPOINT, lo, hi, 0.05, 0.95, 2, r0, ml, mh);
 }
 
 static void test_grids(void)
@@ -262,20 +277,30 @@ static void test_setup_errors(void)
     EXPECT_INT_EQ(lo_ocp_nterms(o), 0);
     /* node-0 rows: out of range, listed twice, too many; a good set, then none again */
     int rows[3] = {1, 2, 1};
-    EXPECT_INT_EQ(lo_ocp_set_initial_rows(o, 2, rows + 1, &err), LO_EINVAL);
+    double dl[2] = {-1, -1}, dh[2] = {1, 1};
+    EXPECT_INT_EQ(lo_ocp_set_initial_rows(o, 2, rows + 1, dl, dh, &err), LO_EINVAL);
     fprintf(stderr, "   %s\n", err.text);
     EXPECT_TRUE(strstr(err.text, "row 2") != NULL);
     rows[0] = 1, rows[1] = 1;
-    EXPECT_INT_EQ(lo_ocp_set_initial_rows(o, 2, rows, &err), LO_EINVAL);
+    EXPECT_INT_EQ(lo_ocp_set_initial_rows(o, 2, rows, dl, dh, &err), LO_EINVAL);
     fprintf(stderr, "   %s\n", err.text);
     EXPECT_TRUE(strstr(err.text, "twice") != NULL && strstr(err.text, "omega") == NULL);
-    EXPECT_INT_EQ(lo_ocp_set_initial_rows(o, 3, rows, &err), LO_EINVAL);
+    EXPECT_INT_EQ(lo_ocp_set_initial_rows(o, 3, rows, dl, dh, &err), LO_EINVAL);
     fprintf(stderr, "   %s\n", err.text);
+    /* no xdot vectors; a box with lo > hi (names the state) */
+    EXPECT_INT_EQ(lo_ocp_set_initial_rows(o, 1, rows, NULL, dh, &err), LO_EINVAL);
+    fprintf(stderr, "   %s\n", err.text);
+    dl[1] = 2;
+    EXPECT_INT_EQ(lo_ocp_set_initial_rows(o, 1, rows, dl, dh, &err), LO_EINVAL);
+    fprintf(stderr, "   %s\n", err.text);
+    EXPECT_TRUE(strstr(err.text, "omega") != NULL);
+    dl[1] = -1;
     EXPECT_INT_EQ(lo_ocp_initial_rows(o, NULL), 0);
-    EXPECT_INT_EQ(lo_ocp_set_initial_rows(o, 1, rows, &err), 0);
-    EXPECT_INT_EQ(lo_ocp_ncon(o), 2 * 2 + 1);
+    EXPECT_INT_EQ(lo_ocp_set_initial_rows(o, 1, rows, dl, dh, &err), 0);
+    EXPECT_INT_EQ(lo_ocp_ncon(o), 2 * 2 + 2);
+    EXPECT_INT_EQ(lo_ocp_row_dae(o, 5), 1);
     EXPECT_INT_EQ(lo_ocp_jac_nnz(o) > 0, 1);
-    EXPECT_INT_EQ(lo_ocp_set_initial_rows(o, 0, NULL, &err), 0);
+    EXPECT_INT_EQ(lo_ocp_set_initial_rows(o, 0, NULL, NULL, NULL, &err), 0);
     EXPECT_INT_EQ(lo_ocp_ncon(o), 2 * 2);
     EXPECT_INT_EQ(lo_ocp_row_dae(o, 4), -1);
     lo_ocp_destroy(o);

@@ -177,7 +177,7 @@ static void check(lo_ocp *o, const double *z, double sigma, const double *lam, c
 
 static const char *const term_names[] = {"tracking", "effort", "acl", "reg_du", "reg_xdot"};
 
-/* initial: the muscles' rows at node 0 too (ocp.h, "Node 0"), as the study sets them */
+/* initial: node 0's envelope of the contraction rows (ocp.h, "Node 0"), as the study sets it */
 static void build(enum lo_ocp_scheme scheme, const double *probe_z, int initial, lo_ocp **out)
 {
     double t[NN];
@@ -185,8 +185,11 @@ static void build(enum lo_ocp_scheme scheme, const double *probe_z, int initial,
     lo_ocp *o = NULL;
     lo_error err;
     ASSERT_INT_EQ(lo_ocp_create(&g_dae, NN, t, scheme, &o, &err), 0);
-    int rows0[LO_NX], n0 = lo_ocp_model_initial_rows(rows0, LO_NX);
-    if (initial) ASSERT_INT_EQ(lo_ocp_set_initial_rows(o, n0, rows0, &err), 0);
+    int rows0[LO_NX];
+    double xdl[LO_NX], xdh[LO_NX];
+    int n0 = lo_ocp_model_initial_envelope(g_model, rows0, xdl, xdh, LO_NX);
+    ASSERT_INT_EQ(n0, LO_NMUS);
+    if (initial) ASSERT_INT_EQ(lo_ocp_set_initial_rows(o, n0, rows0, xdl, xdh, &err), 0);
     int tv[4] = {LO_Q_KNEE_R, LO_Q_TRUNK_TY, LO_X_QD + LO_Q_HIP_L, LO_NX + LO_M_VASTI_R};
     double data[4 * NN], sig[4] = {0.05, 0.02, 0.5, 0.2};
     for (int k = 0; k < 4 * NN; k++)
@@ -232,18 +235,29 @@ static void run_scheme(enum lo_ocp_scheme scheme, int structural)
     ASSERT_TRUE(o != NULL);
     lo_ocp_hess_info hi;
     ASSERT_INT_EQ(lo_ocp_hess_info_get(o, &hi), 0);
-    fprintf(stderr, "   %s, %s: %d colours, %d point entries, node %d, coupling %d, node 0's "
-                    "rows add %d\n",
+    fprintf(stderr, "   %s, %s: %d colours, %d point entries, node %d, coupling %d\n",
             scheme ? "midpoint" : "backward Euler", structural ? "structural" : "probed",
-            hi.colours, hi.point_nnz, hi.node_nnz, hi.coupling_nnz, hi.initial_nnz);
+            hi.colours, hi.point_nnz, hi.node_nnz, hi.coupling_nnz);
     int m = lo_ocp_ncon(o), n0 = lo_ocp_initial_rows(o, NULL);
-    ASSERT_INT_EQ(m, (NN - 1) * LO_NX + 2 * LO_NMUS);
+    ASSERT_INT_EQ(n0, LO_NMUS);
+    ASSERT_INT_EQ(m, (NN - 1) * LO_NX + 2 * LO_NMUS); /* 16 lower points, 16 upper */
+    {
+        /* node 0's envelope adds no entry to the Hessian's pattern (it lands in D_0) */
+        lo_ocp *o2 = NULL;
+        build(scheme, structural ? NULL : zp, 0, &o2);
+        ASSERT_TRUE(o2 != NULL);
+        EXPECT_INT_EQ(lo_ocp_hess_nnz(o), lo_ocp_hess_nnz(o2));
+        lo_ocp_destroy(o2);
+    }
     double *lam = malloc(sizeof(double) * m), *zero = calloc((size_t)m, sizeof(double));
     double *lam0 = calloc((size_t)m, sizeof(double)); /* node 0's rows only */
+    double *laml = calloc((size_t)m, sizeof(double)), *lamu = calloc((size_t)m, sizeof(double));
     for (int r = 0; r < m; r++)
         lam[r] = urand(-1, 1);
-    for (int r = m - n0; r < m; r++)
+    for (int r = m - 2 * n0; r < m; r++) {
         lam0[r] = lam[r];
+        (r < m - n0 ? laml : lamu)[r] = lam[r]; /* the lower points' rows, the upper points' */
+    }
     const double heights[2] = {0.05, -0.01};
     for (int hcase = 0; hcase < 2; hcase++) {
         random_z(heights[hcase], z);
@@ -264,9 +278,16 @@ static void run_scheme(enum lo_ocp_scheme scheme, int structural)
         int nnz_off = lo_ocp_hess_nnz(o);
         snprintf(what, sizeof what, "dynamics, %s", where);
         check(o, z, 0.0, lam, what);
-        /* node 0's muscle rows alone: their block must be there (a nonzero Hessian) and right */
-        snprintf(what, sizeof what, "node 0's rows alone, %s", where);
+        /* node 0's envelope rows alone, and each point's alone (a side mixed up fails): their
+         * block must be there (a nonzero Hessian) and right */
+        snprintf(what, sizeof what, "node 0's envelope rows alone, %s", where);
         check(o, z, 0.0, lam0, what);
+        EXPECT_TRUE(g_fd_largest > 1e-3);
+        snprintf(what, sizeof what, "node 0's lower points alone, %s", where);
+        check(o, z, 0.0, laml, what);
+        EXPECT_TRUE(g_fd_largest > 1e-3);
+        snprintf(what, sizeof what, "node 0's upper points alone, %s", where);
+        check(o, z, 0.0, lamu, what);
         EXPECT_TRUE(g_fd_largest > 1e-3);
         /* each objective term alone */
         for (int t = 0; t < 5; t++) {
@@ -304,7 +325,8 @@ static void run_scheme(enum lo_ocp_scheme scheme, int structural)
     clock_gettime(CLOCK_THREAD_CPUTIME_ID, &b);
     double us = 1e6 * ((b.tv_sec - a.tv_sec) + 1e-9 * (b.tv_nsec - a.tv_nsec)) / 20 / (NN - 1);
     fprintf(stderr, "   Hessian: %.0f us CPU per interval (forward differences)\n", us);
-    free(hv), free(lam), free(lam0), free(zero), free(z), free(zp), free(tmp);
+    free(hv), free(lam), free(lam0), free(laml), free(lamu), free(zero), free(z), free(zp);
+    free(tmp);
     lo_ocp_destroy(o);
 }
 
@@ -421,10 +443,10 @@ static void test_gauss_newton(void)
     lo_ocp_destroy(o);
 }
 
-/* The constraint Jacobian's node-0 rows on the skier (the muscles' 32 rows at (x_0,
- * (x_1 - x_0)/h_1, u_0)) against central differences of the constraints over the columns of
- * nodes 0 and 1 (the only ones they depend on), skis in the snow, both schemes; every nonzero
- * difference must be in the pattern. Prints the worst entry. */
+/* The constraint Jacobian's node-0 rows on the skier (the 16 contraction rows' envelope, 32 NLP
+ * rows at (x_0, -+vmax, u_0)) against central differences of the constraints over the columns
+ * of nodes 0 and 1: the pattern has node 0's columns only, and every nonzero difference (node
+ * 1's columns included) must be in it; skis in the snow, both schemes. Prints the worst entry. */
 static void test_initial_rows_jacobian(void)
 {
     for (int scheme = 0; scheme < 2; scheme++) {
@@ -433,7 +455,7 @@ static void test_initial_rows_jacobian(void)
         lo_ocp *o = NULL;
         build((enum lo_ocp_scheme)scheme, NULL, 1, &o);
         ASSERT_TRUE(o != NULL);
-        int m = lo_ocp_ncon(o), n0 = lo_ocp_initial_rows(o, NULL), r0 = m - n0;
+        int m = lo_ocp_ncon(o), n0 = 2 * lo_ocp_initial_rows(o, NULL), r0 = m - n0;
         int jn = lo_ocp_jac_nnz(o);
         int *jr = malloc(sizeof(int) * jn), *jc = malloc(sizeof(int) * jn);
         double *jv = malloc(sizeof(double) * jn), *gp = malloc(sizeof(double) * m);
@@ -444,7 +466,7 @@ static void test_initial_rows_jacobian(void)
         ASSERT_INT_EQ(lo_ocp_eval_jacobian(o, z, jv), 0);
         for (int e = 0; e < jn; e++) {
             if (jr[e] < r0) continue;
-            ASSERT_TRUE(jc[e] < 2 * NV);
+            ASSERT_TRUE(jc[e] < NV); /* node 0 only: xdot is a constant there */
             J[(size_t)(jr[e] - r0) * 2 * NV + jc[e]] = jv[e];
             in[(size_t)(jr[e] - r0) * 2 * NV + jc[e]] = 1;
         }
@@ -467,7 +489,7 @@ static void test_initial_rows_jacobian(void)
         char rn[LO_OCP_NAME_MAX], vn[LO_OCP_NAME_MAX];
         lo_ocp_row_name(o, r0 + wr, rn, sizeof rn);
         lo_ocp_var_name(o, wc % NV, vn, sizeof vn);
-        fprintf(stderr, "   %s: node 0's %d rows, worst |J - FD|/tol %.3g at (%s@0, %s@%d), %d "
+        fprintf(stderr, "   %s: node 0's %d envelope rows, worst |J - FD|/tol %.3g at (%s@0, %s@%d), %d "
                         "nonzero differences outside the pattern\n",
                 scheme ? "midpoint" : "backward Euler", n0, worst, rn, vn, wc / NV, outside);
         EXPECT_TRUE(worst < 1.0);

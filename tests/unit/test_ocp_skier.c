@@ -46,35 +46,30 @@ static void crouch(double *q)
 
 /* height: lowest ski point above the snow at t = 0 [m]; v0: hip velocity normal to the snow
  * [m/s]; grav: gravity in the hip data (9.81 for a projectile, 0 for a straight line). */
-/* Node 0's muscles at the solution r: the largest residual of the activation and contraction
- * rows at node 0's point (x_0, (x_1 - x_0)/h_1, u_0) [1/s, Fmax], evaluated here from the model,
- * and the largest ratio of a muscle's force to what the force-velocity curve allows at node 0,
- * Fmax (gmax a + F_PEE(lce) + damping max(lcedot, 0)) (F1 <= 1, F2 <= gmax). */
-static void node0_muscles(lo_model *m, const lo_ocp_result *r, double h1, double *res,
-                          double *ratio, int *worst)
+/* Node 0's muscles at the solution r against the envelope (ocp.h, "Node 0"): the contraction
+ * rows evaluated here from the model at (x_0, lcedot = -vmax, u_0) (must be >= 0) and at
+ * (x_0, +vmax, u_0) (must be <= 0) [Fmax]. *viol: the largest violation; *slack: the smallest
+ * distance of a row from its bound (0: the envelope binds), *worst its muscle. */
+static void node0_envelope(lo_model *m, const lo_ocp_result *r, double *viol, double *slack,
+                           int *worst)
 {
-    const lo_model_params *p = lo_model_params_of(m);
-    const lo_muscle_shared *ms = &p->muscle_shared;
-    const double *x0 = r->x, *x1 = r->x + LO_NX;
-    double xd[LO_NX], f[LO_NX], F[LO_NMUS];
-    for (int k = 0; k < LO_NX; k++)
-        xd[k] = (x1[k] - x0[k]) / h1;
-    ASSERT_INT_EQ(lo_model_eval(m, x0, xd, r->u, f, NULL, NULL, NULL), 0);
-    ASSERT_INT_EQ(lo_model_muscle_forces(m, x0, F, NULL), 0);
-    *res = 0, *ratio = 0, *worst = 0;
-    for (int j = 0; j < LO_NMUS; j++) {
-        *res = fmax(*res, fmax(fabs(f[LO_F_ACT + j]), fabs(f[LO_F_CON + j])));
-        double lce = x0[LO_X_LCE + j], pee;
-        lo_muscle_pee(&p->muscles[j], ms, lce, &pee, NULL);
-        double cap = p->muscles[j].fmax * (ms->gmax * x0[LO_X_A + j] + pee +
-                                           ms->damping * fmax(xd[LO_X_LCE + j], 0.0));
-        double q = F[j] / (cap + 1.0);
-        if (q > *ratio) *ratio = q, *worst = j;
+    double vmax = lo_model_params_of(m)->muscle_shared.vmax;
+    double xd[LO_NX] = {0}, f[LO_NX];
+    *viol = 0, *slack = INFINITY, *worst = 0;
+    for (int side = 0; side < 2; side++) {
+        for (int j = 0; j < LO_NMUS; j++)
+            xd[LO_X_LCE + j] = side ? vmax : -vmax;
+        ASSERT_INT_EQ(lo_model_eval(m, r->x, xd, r->u, f, NULL, NULL, NULL), 0);
+        for (int j = 0; j < LO_NMUS; j++) {
+            double g = side ? -f[LO_F_CON + j] : f[LO_F_CON + j]; /* >= 0 when satisfied */
+            *viol = fmax(*viol, -g);
+            if (g < *slack) *slack = g, *worst = j;
+        }
     }
 }
 
-/* initial_rows: impose the muscles' rows at node 0 too (ocp.h, "Node 0"; u_0 is then free and
- * meaningful); without them u_0 is fixed, as it enters nothing. */
+/* initial_rows: impose node 0's envelope of the contraction rows (ocp.h, "Node 0"). u_0 enters
+ * nothing either way (backward Euler; the contraction rows have no u): it is fixed. */
 static void skier_case(double height, double v0, double grav, int expect_contact,
                        int initial_rows)
 {
@@ -107,14 +102,20 @@ static void skier_case(double height, double v0, double grav, int expect_contact
     EXPECT_STR_EQ(name, "multibody/knee_angle_r");
     lo_ocp_var_name(o, LO_NX + LO_M_VASTI_R, name, sizeof name);
     EXPECT_STR_EQ(name, "u/vasti_r");
-    int rows0[LO_NX], n0 = initial_rows ? lo_ocp_model_initial_rows(rows0, LO_NX) : 0;
-    ASSERT_INT_EQ(lo_ocp_set_initial_rows(o, n0, rows0, &err), 0);
-    EXPECT_INT_EQ(lo_ocp_ncon(o), (NN - 1) * LO_NX + n0);
-    EXPECT_INT_EQ(lo_ocp_controls_at_node0(o), initial_rows);
+    int rows0[LO_NX];
+    double xdl[LO_NX], xdh[LO_NX];
+    int n0 = lo_ocp_model_initial_envelope(m, rows0, xdl, xdh, LO_NX);
+    ASSERT_INT_EQ(n0, LO_NMUS);
+    if (!initial_rows) n0 = 0;
+    ASSERT_INT_EQ(lo_ocp_set_initial_rows(o, n0, rows0, xdl, xdh, &err), 0);
+    EXPECT_INT_EQ(lo_ocp_ncon(o), (NN - 1) * LO_NX + 2 * n0);
+    EXPECT_INT_EQ(lo_ocp_controls_at_node0(o), 0);
     if (initial_rows) {
-        EXPECT_INT_EQ(n0, 2 * LO_NMUS);
-        /* node 0's rows come after the intervals', named as the DAE's, at node 0 */
-        int last = (NN - 1) * LO_NX + n0 - 1;
+        /* node 0's rows come after the intervals', lower points then upper ones, named as the
+         * DAE's, at node 0 */
+        int last = (NN - 1) * LO_NX + 2 * n0 - 1;
+        lo_ocp_row_name(o, (NN - 1) * LO_NX + n0 - 1, name, sizeof name);
+        EXPECT_STR_EQ(name, "contraction/tibialis_anterior_l");
         lo_ocp_row_name(o, last, name, sizeof name);
         EXPECT_STR_EQ(name, "contraction/tibialis_anterior_l");
         EXPECT_INT_EQ(lo_ocp_row_node(o, last), 0);
@@ -143,7 +144,7 @@ static void skier_case(double height, double v0, double grav, int expect_contact
         ASSERT_INT_EQ(lo_ocp_set_bounds(o, -1, LO_NX + j, 0.0, 1.0, &err), 0);
         ASSERT_INT_EQ(lo_ocp_set_bounds(o, -1, LO_X_A + j, 0.0, 1.0, &err), 0);
         ASSERT_INT_EQ(lo_ocp_set_bounds(o, -1, LO_X_LCE + j, 0.2, 2.5, &err), 0);
-        if (!initial_rows) ASSERT_INT_EQ(lo_ocp_fix(o, 0, LO_NX + j, 0.05, &err), 0); /* unused */
+        ASSERT_INT_EQ(lo_ocp_fix(o, 0, LO_NX + j, 0.05, &err), 0); /* unused */
     }
     /* eq. 3c: the initial hip position equals the data */
     ASSERT_INT_EQ(lo_ocp_fix(o, 0, LO_Q_TRUNK_TX, q[LO_Q_TRUNK_TX], &err), 0);
@@ -191,16 +192,50 @@ static void skier_case(double height, double v0, double grav, int expect_contact
             EXPECT_RANGE(r.x[k * LO_NX + LO_X_A + j], -1e-6, 1 + 1e-6);
         }
     EXPECT_TRUE(r.term[0] >= 0 && r.term[1] > 0 && r.term[2] > 0);
-    /* node 0's muscles: with the rows they hold there and the forces are the curve's */
-    double res0 = 0, ratio0 = 0;
+    /* node 0's muscles against the envelope: free, the optimum leaves it (the force-velocity
+     * curve cannot make node 0's force); imposed, it holds and binds (the bounds reached IPOPT:
+     * with gl = gu = 0 the rows would be equations, with no bounds at all it would be left) */
+    double viol0 = 0, slack0 = 0;
     int wj = 0;
-    node0_muscles(m, &r, t[1] - t[0], &res0, &ratio0, &wj);
-    fprintf(stderr, "   node 0 (%s): largest muscle-row residual %.3g, largest force / "
-                    "force-velocity bound %.3g (%s)\n",
-            initial_rows ? "muscle rows imposed" : "free", res0, ratio0, lo_muscle_name(wj));
+    node0_envelope(m, &r, &viol0, &slack0, &wj);
+    double lmax = 0;
+    for (int k = 0; k < 2 * n0; k++)
+        lmax = fmax(lmax, fabs(r.lambda[(NN - 1) * LO_NX + k]));
+    fprintf(stderr, "   node 0 (%s): largest envelope violation %.3g Fmax, smallest slack %.3g "
+                    "(%s), largest multiplier of node 0's rows %.3g\n",
+            initial_rows ? "envelope imposed" : "free", viol0, slack0, lo_muscle_name(wj), lmax);
     if (initial_rows) {
-        EXPECT_TRUE(res0 < 1e-3);
-        EXPECT_TRUE(ratio0 < 1.0);
+        EXPECT_TRUE(viol0 < 1e-5);
+        EXPECT_TRUE(fabs(slack0) < 1e-5); /* binds */
+        EXPECT_TRUE(lmax > 1e-4);
+        /* one-sided: both points' rows hold, and only a binding row has a sizeable multiplier */
+        double *g = malloc(sizeof(double) * lo_ocp_ncon(o));
+        const double *gl = lo_ocp_con_lower(o), *gu = lo_ocp_con_upper(o);
+        double *z = malloc(sizeof(double) * lo_ocp_nvar(o));
+        for (int k = 0; k < NN; k++) {
+            memcpy(z + k * (LO_NX + LO_NU), r.x + k * LO_NX, sizeof(double) * LO_NX);
+            memcpy(z + k * (LO_NX + LO_NU) + LO_NX, r.u + k * LO_NU, sizeof(double) * LO_NU);
+        }
+        ASSERT_INT_EQ(lo_ocp_eval_constraints(o, z, g), 0);
+        free(z);
+        int nbind = 0;
+        for (int k = (NN - 1) * LO_NX; k < lo_ocp_ncon(o); k++) {
+            EXPECT_TRUE(g[k] >= gl[k] - 1e-6 && g[k] <= gu[k] + 1e-6);
+            /* complementarity: a row with a sizeable multiplier sits on its bound */
+            EXPECT_TRUE(fabs(r.lambda[k] * g[k]) < 1e-7);
+            if (fabs(r.lambda[k]) > 1e-4) {
+                nbind++;
+                char rn[LO_OCP_NAME_MAX];
+                lo_ocp_row_name(o, k, rn, sizeof rn);
+                fprintf(stderr, "   binds: %s at lcedot = %s, lambda %.3g, row %.3g\n", rn,
+                        k < (NN - 1) * LO_NX + n0 ? "-vmax" : "+vmax", r.lambda[k], g[k]);
+            }
+        }
+        fprintf(stderr, "   node 0: %d of %d envelope rows bind\n", nbind, 2 * n0);
+        EXPECT_TRUE(nbind > 0);
+        free(g);
+    } else {
+        EXPECT_TRUE(viol0 > 1e-3);
     }
     /* the snow carries the skier at the end exactly when the skis have reached it */
     ASSERT_INT_EQ(lo_model_outputs_eval(m, r.x + (NN - 1) * LO_NX, r.xdot + (NN - 1) * LO_NX, &out),
@@ -231,14 +266,74 @@ static void test_skier_touchdown(void)
     skier_case(0.03, -1.0, 0.0, 1, 0);
 }
 
-/* the touchdown with the muscles' rows at node 0 too */
+/* the touchdown with node 0's envelope of the contraction rows */
 static void test_skier_touchdown_initial_rows(void)
 {
     skier_case(0.03, -1.0, 0.0, 1, 1);
 }
 
+/* The envelope's contract (ocp.h, "Node 0") for the skier's declared rows: each contraction row
+ * is non-increasing in its own lcedot over [-vmax, vmax] (41 velocities, at 30 states: a in
+ * [0, 1], lce and the posture varied) and does not depend on any other xdot component (changing
+ * all the others at random leaves it bit-for-bit the same). Prints the largest increase found
+ * and the flattest slope. */
+static void test_envelope_rows_monotone(void)
+{
+    lo_model_params mp;
+    lo_model_params_default(&mp);
+    lo_model *m = NULL;
+    ASSERT_INT_EQ(lo_model_create(&mp, &m, NULL), 0);
+    int rows[LO_NX];
+    double xdl[LO_NX], xdh[LO_NX];
+    ASSERT_INT_EQ(lo_ocp_model_initial_envelope(m, rows, xdl, xdh, LO_NX), LO_NMUS);
+    double vmax = mp.muscle_shared.vmax;
+    for (int j = 0; j < LO_NMUS; j++) {
+        EXPECT_INT_EQ(rows[j], LO_F_CON + j);
+        EXPECT_NEAR(xdl[LO_X_LCE + j], -vmax, 0);
+        EXPECT_NEAR(xdh[LO_X_LCE + j], vmax, 0);
+    }
+    srand(7);
+    double worst_rise = -INFINITY, flattest = INFINITY;
+    for (int c = 0; c < 30; c++) {
+        double q[LO_NQ], qd[LO_NQ] = {0}, x[LO_NX], u[LO_NU] = {0};
+        crouch(q);
+        for (int k = 3; k < LO_NQ; k++)
+            q[k] += 0.3 * (2.0 * rand() / RAND_MAX - 1.0);
+        ASSERT_INT_EQ(lo_model_equilibrium_state(m, q, qd, NULL, 0.05, x), 0);
+        for (int j = 0; j < LO_NMUS; j++) {
+            x[LO_X_A + j] = (double)rand() / RAND_MAX;
+            x[LO_X_LCE + j] += 0.2 * (2.0 * rand() / RAND_MAX - 1.0);
+        }
+        double prev[LO_NX], f[LO_NX], fo[LO_NX], xd[LO_NX] = {0}, xo[LO_NX];
+        for (int s = 0; s <= 40; s++) {
+            double v = -vmax + 2.0 * vmax * s / 40;
+            for (int j = 0; j < LO_NMUS; j++)
+                xd[LO_X_LCE + j] = v;
+            ASSERT_INT_EQ(lo_model_eval(m, x, xd, u, f, NULL, NULL, NULL), 0);
+            for (int j = 0; j < LO_NMUS && s > 0; j++) {
+                double slope = (f[LO_F_CON + j] - prev[LO_F_CON + j]) / (2.0 * vmax / 40);
+                worst_rise = fmax(worst_rise, slope);
+                flattest = fmin(flattest, -slope);
+            }
+            memcpy(prev, f, sizeof f);
+            /* the other derivative components do not matter */
+            for (int k = 0; k < LO_NX; k++)
+                xo[k] = k >= LO_X_LCE ? xd[k] : 5.0 * (2.0 * rand() / RAND_MAX - 1.0);
+            ASSERT_INT_EQ(lo_model_eval(m, x, xo, u, fo, NULL, NULL, NULL), 0);
+            for (int j = 0; j < LO_NMUS; j++)
+                EXPECT_TRUE(fo[LO_F_CON + j] == f[LO_F_CON + j]);
+        }
+    }
+    fprintf(stderr, "   contraction rows over lcedot in [-%g, %g] Lceopt/s: largest slope %.3g "
+                    "Fmax s/Lceopt (must be < 0), flattest descent %.3g\n",
+            vmax, vmax, worst_rise, flattest);
+    EXPECT_TRUE(worst_rise < 0);
+    lo_model_destroy(m);
+}
+
 int main(void)
 {
+    TEST_RUN(test_envelope_rows_monotone);
     TEST_RUN(test_skier_flight);
     TEST_RUN(test_skier_touchdown);
     TEST_RUN(test_skier_touchdown_initial_rows);
