@@ -36,21 +36,25 @@
  * should be values the row ignores); bounds are [0, inf) and (-inf, 0] in the row's scaled
  * units (row scaling is positive, so the bounds hold). For the skier the rows are the 16
  * contraction rows g = F_SEE - a F1(lce) F2(lcedot) - d lcedot - F_PEE, dg/dlcedot =
- * -a F1 F2' - d < 0, with lcedot in [-vmax, vmax] (lo_ocp_model_initial_envelope): node 0's
- * tendon force lies between the force-velocity curve's values at -vmax and +vmax.
+ * -a F1 F2' - d < 0, with lcedot in [-vmax, vmax] (lo_ocp_model_initial_envelope; F2(-vmax) =
+ * 0): node 0's F_SEE - F_PEE lies in [-d vmax, a F1(lce) F2(vmax) + d vmax] [Fmax], what the
+ * force-velocity curve can make at the fastest shortening and lengthening.
  *
  * An earlier form imposed the rows as equations at (x_0, (x_1 - x_0)/h_1, u_0), node 0 sharing
  * interval 1's difference quotient. That row differs from interval 1's own by O(h_1) (the same
- * xdot, states O(h_1) apart): a near-duplicate whose Jacobian pair has a condition growing like
- * 1/h, deciding lce_0 by an O(h) difference; the 120-node solve took 164-308 iterations instead
- * of 57-81 (data/STUDY.md). The envelope has neither defect. The activation rows are not
- * declared: a_0 in [0, 1] is an initial condition, and u_0 stays meaningless with backward Euler.
+ * xdot, states O(h_1) apart): a near-duplicate that decides lce_0, an initial condition, by an
+ * O(h) difference. The envelope has no such row and decides nothing while the state is
+ * consistent. (Both make the 120-node fine solve 2.5-4 times slower than a free node 0; the
+ * same rows with a box too wide to bind cost nothing, so the cost is node 0's muscle state
+ * being bounded where the optimum presses on it, not the rows' form: data/STUDY.md.) The
+ * activation rows are not declared: a_0 in [0, 1] is an initial condition, and u_0 stays
+ * meaningless with backward Euler.
  *
  * What a user sees: node 0's muscle forces lie within the force-velocity envelope (to the
  * constraint tolerance). The multipliers of node 0's rows are the last 2 n0 of lambda (lower
  * points, then upper ones; near 0 when inactive), so a stored lambda of another layout must not
- * be handed to this problem
- * (api/runner.c checks the layout, result files store it as multipliers.initial_envelope_rows).
+ * be handed to this problem (api/runner.c checks the layout, result files store it as
+ * multipliers.initial_envelope_rows).
  *
  * Quadrature, consistent with the scheme: integral g dt ~ sum_i h_i g(point c of interval i)
  * (rectangle rule on nodes 1..N-1 for backward Euler, midpoint rule for midpoint); a term with a
