@@ -88,6 +88,13 @@ static const lo_option settings[] = {
      "the ski joints are straight and at rest in bending (angles and rates 0) at the first "
      "node: the skis are unloaded in flight; without it the optimiser can start from folded, "
      "whipping skis"),
+    ROW("constraints", "initial_muscle_envelope", LO_OPT_BOOL, OFF(initial_muscle_envelope), 0, 0,
+     1, NULL, "",
+     "node 0's muscle states within the force-velocity envelope (some fibre velocity in [-vmax, "
+     "vmax] solves each contraction equation there; core/ocp.h, Node 0); without it node 0's "
+     "fibre lengths are free and its muscle forces can be unphysical (60 kN in the default "
+     "baseline), with it the default study's mesh check takes 227 iterations instead of 72 "
+     "(data/STUDY.md)"),
     ROW("grid", "t0", LO_OPT_DOUBLE, OFF(t0), -0.1, -10.0, 10.0, NULL, "s", "first node time"),
     ROW("grid", "t1", LO_OPT_DOUBLE, OFF(t1), 0.27, -10.0, 10.0, NULL, "s", "last node time"),
     ROW("grid", "nodes", LO_OPT_INT, OFF(nodes), 60, 3, LO_OCP_MAX_NODES, NULL, "",

@@ -61,6 +61,7 @@ typedef struct lo_job_settings {
     double touchdown_s;      /* t_c of eq. 10, in the data's time [s] */
     int initial_hip;         /* eq. 3c on (1) or off (0) */
     int initial_ski;         /* ski joints straight and at rest at the first node (1) or free (0) */
+    int initial_muscle_envelope; /* node 0's contraction rows' envelope (core/ocp.h) on (1) or off (0) */
     double t0, t1;           /* grid ends [s] */
     int nodes;               /* grid nodes [-] */
     int scheme;              /* enum lo_ocp_scheme */

@@ -32,10 +32,11 @@
  * Post-processing per node: states and controls, the rows of core's derived-quantity table
  * (core/derived.h: muscle forces, paper-sign moments per kg, snow forces and knee loads in N and
  * BW, the paper's angles; null where the table says so, e.g. node 0's forces), the data, and the
- * stick figure. Node 0 has no equations of its own (the collocation imposes only the envelope
- * of the muscles' contraction rows there, core/ocp.h "Node 0": some fibre velocity in
- * [-vmax, vmax] solves each; its xdot is interval 1's), so its joint moments, knee loads and
- * snow forces are null; its muscle forces lie within the force-velocity envelope. Its
+ * stick figure. Node 0 has no equations of its own (the collocation imposes at most the
+ * envelope of the muscles' contraction rows there, with constraints.initial_muscle_envelope,
+ * core/ocp.h "Node 0": some fibre velocity in [-vmax, vmax] solves each; its xdot is interval
+ * 1's), so its joint moments, knee loads and snow forces are null; its muscle forces lie within
+ * the force-velocity envelope with that constraint, and are free without it. Its
  * excitations u_0 enter no equation with backward Euler (lo_ocp_controls_at_node0): they are
  * reported as solved but mean nothing. Verification:
  * lo_model_simulate integrates the optimal excitations from the optimal first state with 4
@@ -358,7 +359,10 @@ static int same_initial_rows(const skier_run *s, const lo_result_traj *w)
 {
     const int *rows = NULL;
     int n0 = lo_ocp_initial_rows(s->ocp, &rows);
-    if (w->n_initial_rows != n0) return 0;
+    /* a result without multipliers.initial_envelope_rows (round 6, or this job format without
+     * constraints.initial_muscle_envelope) has none; the first form's initial_rows equations
+     * are told apart by their constraint count */
+    if ((w->n_initial_rows < 0 ? 0 : w->n_initial_rows) != n0) return 0;
     for (int k = 0; k < n0; k++)
         if (w->initial_rows[k] != rows[k]) return 0;
     return 1;
@@ -530,13 +534,17 @@ static int setup_skier(skier_run *s, const lo_job *job, lo_error *err)
         lo_error_map_pointer(err, grid_pointers);
         return rc;
     }
-    /* node 0's envelope of the contraction rows (core/ocp.h, "Node 0"): without it node 0's
-     * fibre lengths are free, and so node 0's muscle forces (60 kN, data/STUDY.md) */
-    int rows0[LO_NX];
-    double xlo[LO_NX], xhi[LO_NX];
-    int n0 = lo_ocp_model_initial_envelope(s->model, rows0, xlo, xhi, LO_NX);
-    if (n0 < 0) return lo_error_set(err, LO_EINTERNAL, "", "the model has no muscle parameters");
-    if ((rc = lo_ocp_set_initial_rows(s->ocp, n0, rows0, xlo, xhi, err))) return rc;
+    /* node 0's envelope of the contraction rows (core/ocp.h, "Node 0"), when the job asks for
+     * it (constraints.initial_muscle_envelope, off by default: the mesh check's fine solve takes
+     * 227 iterations with it, 72 without, data/STUDY.md): without it node 0's fibre lengths are
+     * free, and so node 0's muscle forces (60 kN in the default baseline) */
+    if (js->initial_muscle_envelope) {
+        int rows0[LO_NX];
+        double xlo[LO_NX], xhi[LO_NX];
+        int n0 = lo_ocp_model_initial_envelope(s->model, rows0, xlo, xhi, LO_NX);
+        if (n0 < 0) return lo_error_set(err, LO_EINTERNAL, "", "the model has no muscle parameters");
+        if ((rc = lo_ocp_set_initial_rows(s->ocp, n0, rows0, xlo, xhi, err))) return rc;
+    }
     /* bounds */
     for (int j = 0; j < LO_NU && !rc; j++)
         rc = lo_ocp_set_bounds(s->ocp, -1, LO_NX + j, 0, 1, err);

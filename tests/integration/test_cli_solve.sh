@@ -105,7 +105,8 @@ print("skier: %s after %d iterations, %.1f s" % (d["status"], sm["iterations"], 
 PY
 
 # --- a converged skier solve (the flight phase before touchdown, 11 nodes): exit 0, and the
-#     forward simulation of its excitations stays on the collocation trajectory. At IPOPT's
+#     forward simulation of its excitations stays on the collocation trajectory; with node 0's
+#     muscle envelope (constraints.initial_muscle_envelope, off by default). At IPOPT's
 #     tol, not its acceptable level: the continuation below needs a converged solution (with
 #     the muscles' rows at node 0 an acceptable_tol 0.01 / acceptable_iter 10 stop came at
 #     iteration 73, before the optimum at 95, and its restart then took 16 iterations)
@@ -113,6 +114,7 @@ cat > "$T/flight.job.json" <<'J'
 {"process": "track",
  "inputs": {"grid": {"t0": -0.1, "t1": -0.03, "nodes": 11},
             "acl": {"touchdown_s": -0.09, "window_s": 0.01},
+            "constraints": {"initial_muscle_envelope": true},
             "solver": {"max_iter": 600, "max_wall_s": 120}}}
 J
 set +e; "$B" solve "$T/flight.job.json" -o "$T/flight.json" --quiet 2> "$T/flight.err"; rc=$?; set -e

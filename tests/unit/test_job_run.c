@@ -344,13 +344,19 @@ static void warm_start_from_another_model_is_detected(void)
     json_decref(ra);
 }
 
-/* Runs a track job on 8 nodes of [-0.1, 0.06] s, max_iter 0, solver.warm_start 1, from warm. */
-static json_t *run_warm(json_t *warm)
+/* Runs a track job on 8 nodes of [-0.1, 0.06] s, max_iter 0, with node 0's muscle envelope
+ * (constraints.initial_muscle_envelope) on or off, from warm (NULL: cold; else
+ * solver.warm_start 1). */
+static json_t *run_node0(json_t *warm, int envelope)
 {
-    json_t *d = json_pack("{s:s,s:{s:{s:i,s:f,s:f},s:{s:i,s:i},s:{s:O}}}", "process", "track",
+    json_t *d = json_pack("{s:s,s:{s:{s:i,s:f,s:f},s:{s:i,s:i},s:{s:b}}}", "process", "track",
                           "inputs", "grid", "nodes", 8, "t0", -0.1, "t1", 0.06, "solver",
-                          "max_iter", 0, "warm_start", 1, "warm_start", "result", warm);
-    json_t *r = run_doc(d, "run_warm");
+                          "max_iter", 0, "warm_start", warm != NULL, "constraints",
+                          "initial_muscle_envelope", envelope);
+    if (warm)
+        json_object_set_new(json_object_get(d, "inputs"), "warm_start",
+                            json_pack("{s:O}", "result", warm));
+    json_t *r = run_doc(d, "run_node0");
     json_decref(d);
     return r;
 }
@@ -369,7 +375,23 @@ static int warm_multipliers_used(const json_t *r)
  * its duals cold and a warning with field multipliers.initial_envelope_rows says why. */
 static void warm_multipliers_need_the_same_rows(void)
 {
-    json_t *ra = run_track(8, 0.06, NULL, NULL);
+    /* off by default: no node-0 rows, and a round-6 layout is this one */
+    json_t *rd = run_node0(NULL, 0);
+    ASSERT_TRUE(rd != NULL);
+    json_t *md = json_object_get(rd, "multipliers");
+    EXPECT_INT_EQ((int)json_integer_value(json_object_get(md, "ncon")), 7 * 82);
+    EXPECT_INT_EQ((int)json_array_size(json_object_get(md, "initial_envelope_rows")), 0);
+    json_t *r6 = json_deep_copy(rd);
+    json_object_del(json_object_get(r6, "multipliers"), "initial_envelope_rows");
+    json_t *rw = run_node0(r6, 0);
+    ASSERT_TRUE(rw != NULL);
+    print_warnings("a round-6 start, envelope off", json_object_get(rw, "warnings"));
+    EXPECT_TRUE(json_object_get(rw, "warnings") == NULL);
+    EXPECT_TRUE(warm_multipliers_used(rw));
+    json_decref(rw);
+    json_decref(rd);
+
+    json_t *ra = run_node0(NULL, 1);
     ASSERT_TRUE(ra != NULL);
     json_t *m = json_object_get(ra, "multipliers");
     ASSERT_TRUE(m != NULL);
@@ -383,7 +405,7 @@ static void warm_multipliers_need_the_same_rows(void)
     EXPECT_INT_EQ((int)json_integer_value(json_array_get(ir, 0)), 66); /* contraction/iliopsoas_r */
     EXPECT_TRUE(json_object_get(m, "initial_rows") == NULL);
 
-    json_t *same = run_warm(ra);
+    json_t *same = run_node0(ra, 1);
     ASSERT_TRUE(same != NULL);
     print_warnings("same layout", json_object_get(same, "warnings"));
     EXPECT_TRUE(json_object_get(same, "warnings") == NULL);
@@ -397,7 +419,7 @@ static void warm_multipliers_need_the_same_rows(void)
     json_t *lam = json_object_get(om, "lambda");
     while (json_array_size(lam) > 7 * 82)
         json_array_remove(lam, json_array_size(lam) - 1);
-    json_t *ro = run_warm(old);
+    json_t *ro = run_node0(old, 1);
     ASSERT_TRUE(ro != NULL);
     json_t *wo = json_object_get(ro, "warnings");
     print_warnings("a start stored before node 0's rows", wo);
@@ -414,7 +436,7 @@ static void warm_multipliers_need_the_same_rows(void)
     for (int r = 50; r < 82; r++)
         json_array_append_new(fr, json_integer(r));
     json_object_set_new(fm, "initial_rows", fr);
-    json_t *rf = run_warm(first);
+    json_t *rf = run_node0(first, 1);
     ASSERT_TRUE(rf != NULL);
     json_t *wf = json_object_get(rf, "warnings");
     print_warnings("a start of the first form (equations at node 0)", wf);
@@ -427,7 +449,7 @@ static void warm_multipliers_need_the_same_rows(void)
     json_array_set_new(
         json_object_get(json_object_get(other, "multipliers"), "initial_envelope_rows"), 0,
         json_integer(50));
-    json_t *rx = run_warm(other);
+    json_t *rx = run_node0(other, 1);
     ASSERT_TRUE(rx != NULL);
     json_t *wx = json_object_get(rx, "warnings");
     print_warnings("other node-0 rows", wx);
