@@ -50,7 +50,9 @@
  * activation rows are not declared: a_0 in [0, 1] is an initial condition, and u_0 stays
  * meaningless with backward Euler.
  *
- * What a user sees: node 0's muscle forces lie within the force-velocity envelope (to the
+ * What a user sees, when the job asks for it (the skier's runner declares the rows only with
+ * constraints.initial_muscle_envelope, off by default: data/STUDY.md "Node 0's muscle states"
+ * measures what it costs): node 0's muscle forces lie within the force-velocity envelope (to the
  * constraint tolerance). The multipliers of node 0's rows are the last 2 n0 of lambda (lower
  * points, then upper ones; near 0 when inactive), so a stored lambda of another layout must not
  * be handed to this problem (api/runner.c checks the layout, result files store it as
