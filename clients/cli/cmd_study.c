@@ -641,9 +641,10 @@ static double peak_from(const json_t *res, const char *name, double from, double
  * ends and refinement), warm-started from it, and the relative change of the peak normal snow
  * force and of each knee's peak ACL force **of the landing**: over the nodes from the earlier of
  * the two solves' first snow contacts (summary.touchdown_detected_s) on. The flight before it is
- * left out because the first nodes carry the free initial state's transient (the muscle states
- * of node 0 are free: a fine solve started with a 123 kN vasti force there, and its left ACL
- * force at node 1, in the air, 0.62 BW, exceeded the landing's 0.53), which is not the impact
+ * left out because the first nodes carry the free initial state's transient (node 0's fibre lengths
+ * are free unless the job sets constraints.initial_muscle_envelope, off by default: a fine solve
+ * started with a 123 kN vasti force there, and its left ACL force at node 1, in the air, 0.62
+ * BW, exceeded the landing's 0.53; data/STUDY.md "Node 0's muscle states"), which is not the impact
  * whose resolution is checked; a global maximum that lies there is printed beside the table. A
  * discretisation that resolves the impact changes the peaks by less than MESH_TOL. Prints the
  * table, writes DIR/mesh_check.json; *ok is cleared when the fine solve fails or a change exceeds
