@@ -57,6 +57,7 @@ static const double paper_moments[2][3] = {{0.90, 1.62, -0.85}, {0.61, 0.62, 0.5
 typedef struct study_opts {
     const char *tracking, *sigma, *model, *outdir, *job_out, *warm, *solver_json;
     int nodes, max_iter, plots, quiet, nsweep, cold, mesh_check;
+    int muscle_envelope; /* constraints.initial_muscle_envelope (job default off) */
     double t0, t1, refine, refine_before, refine_after, tol, acl_weight, max_wall_s;
     const char *acl_form; /* "mean" | "integral" | NULL (the job default, mean) */
     const char *scheme;   /* "backward_euler" | "midpoint" | NULL (the job default) */
@@ -110,6 +111,10 @@ static void usage(FILE *out)
             "                    FILE.sweep.json, FILE.mesh.json) for `landopt submit` or a\n"
             "                    batch system\n"
             "  --no-plots        do not draw the figures\n"
+            "  --initial-muscle-envelope\n"
+            "                    node 0's muscle states within the force-velocity envelope\n"
+            "                    (constraints.initial_muscle_envelope; off by default: the\n"
+            "                    mesh check's fine solve then takes ~3x the iterations)\n"
             "  --no-mesh-check   skip the mesh check (the baseline re-solved on twice the\n"
             "                    nodes, warm-started from it; the change of the peak snow and\n"
             "                    ACL forces is printed and written to mesh_check.json)\n"
@@ -324,6 +329,8 @@ static json_t *build_inputs(const study_opts *o, lo_error *err)
     if (isfinite(o->acl_weight))
         json_object_set_new(in, "weights", json_pack("{s:f}", "acl", o->acl_weight));
     if (o->acl_form) json_object_set_new(in, "acl", json_pack("{s:s}", "form", o->acl_form));
+    if (o->muscle_envelope)
+        json_object_set_new(in, "constraints", json_pack("{s:b}", "initial_muscle_envelope", 1));
     return in;
 }
 
@@ -741,6 +748,7 @@ static void study_help(void *ctx, FILE *out)
 enum {
     KEY_NO_PLOTS = 256,
     KEY_NO_MESH,
+    KEY_ENVELOPE,
     KEY_COLD,
     KEY_TRACKING,
     KEY_SIGMA,
@@ -765,6 +773,7 @@ enum {
 
 static const lo_cli_opt study_options[] = {{"no-plots", KEY_NO_PLOTS, 0},
                                            {"no-mesh-check", KEY_NO_MESH, 0},
+                                           {"initial-muscle-envelope", KEY_ENVELOPE, 0},
                                            {"cold", KEY_COLD, 0},
                                            {"quiet", 'q', 0},
                                            {"tracking", KEY_TRACKING, 1},
@@ -799,6 +808,9 @@ static int on_study_opt(void *ctx, int key, const char *v)
         break;
     case KEY_NO_MESH:
         o->mesh_check = 0;
+        break;
+    case KEY_ENVELOPE:
+        o->muscle_envelope = 1;
         break;
     case KEY_COLD:
         o->cold = 1;

@@ -79,5 +79,21 @@ for k in b["series"]:
 # the printed table shows the files' peak
 if ("%.3f" % pb) not in table or ("%.3f" % pm) not in table:
     sys.exit("FAIL: the table does not show the peaks of the written results")
-print("PASS test_study_coarse")
+print("coarse study: checks passed")
 PY
+
+# --initial-muscle-envelope reaches the job (constraints.initial_muscle_envelope) and the result
+# carries node 0's 16 envelope rows after the intervals' (3 iterations: the layout, not a solve)
+set +e
+"$landopt" study --initial-muscle-envelope --nodes 12 --max-iter 3 --no-mesh-check --no-plots -q \
+    -o "$tmp/env" --job "$tmp/env.job.json" >/dev/null 2>"$tmp/env.err"
+set -e
+python3 - "$tmp/env.job.json" "$tmp/env/baseline.json" <<'PY' || fail "--initial-muscle-envelope"
+import json, sys
+job = json.load(open(sys.argv[1])); res = json.load(open(sys.argv[2]))
+assert job["inputs"]["constraints"] == {"initial_muscle_envelope": True}, job["inputs"].get("constraints")
+m = res["multipliers"]
+print("envelope: %d node-0 rows, ncon %d" % (len(m["initial_envelope_rows"]), m["ncon"]))
+assert len(m["initial_envelope_rows"]) == 16 and m["ncon"] == 11 * 82 + 32, m["ncon"]
+PY
+echo "PASS test_study_coarse"
