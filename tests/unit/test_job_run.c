@@ -389,6 +389,7 @@ static void warm_multipliers_need_the_same_rows(void)
     EXPECT_TRUE(json_object_get(rw, "warnings") == NULL);
     EXPECT_TRUE(warm_multipliers_used(rw));
     json_decref(rw);
+    json_decref(r6);
     json_decref(rd);
 
     json_t *ra = run_node0(NULL, 1);
